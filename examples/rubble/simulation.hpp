@@ -48,7 +48,7 @@ template <class T> struct RunOptions {
   unsigned long long seed = 1; ///< for the scatter
   T gravity = T(9.81);         ///< [m/s^2]
   bool crushing = true;        ///< bulk compressive strength C_x caps compression (seed 001 eq 6-7)
-  T erosion = T(0.5);          ///< a block crushed against the structure by this fraction of its size is eroded [-]
+  T erosion = T(1);            ///< a block crushed against the structure through this fraction of its extent is eroded [-]
 };
 
 template <class T> struct BondState {
@@ -73,6 +73,7 @@ template <class T> T hertz_overlap(T F, T E_star, T R) noexcept {
 }
 
 template <class T> using ContactLaw = Contact<HertzNormal<T>, Friction<T>, ViscousDamping<T>>;
+template <class T> using WallLaw = Contact<LinearNormal<T>, Friction<T>, ViscousDamping<T>>;
 
 template <class T> class Rubble {
 public:
@@ -81,7 +82,6 @@ public:
   Rubble(Field<T> field, const RubbleMaterial<T>& material, const RunOptions<T>& options)
       : field_(std::move(field)), mat_(material), opt_(options),
         block_contact_(mat_.block_block(), mat_.friction_ice_ice(), ViscousDamping<T>::make(mat_.contact_damping)),
-        wall_contact_(mat_.block_structure(), mat_.friction_ice_structure(), ViscousDamping<T>::make(mat_.contact_damping)),
         hydro_(field_.spec.water_density, field_.spec.density, T(drag_coefficient), options.gravity) {
     check::require(std::isfinite(opt_.mass_scaling) && opt_.mass_scaling >= T(1), "mass_scaling", opt_.mass_scaling, "[1, inf)");
     check::open("dt_safety", opt_.dt_safety, T(0), T(1), "(0, 1)");
@@ -207,8 +207,13 @@ private:
       bonds_.add({f.i, f.j}, s);
     }
     wall_springs_.assign(n, {});
-    panel_of_.assign(n, -1);
-    panel_part_.assign(n, T(0));
+    touches_.assign(n, 0);
+    panel_part_.assign(n, Panels{});
+    wall_law_.clear();
+    wall_law_.reserve(n);
+    for (std::size_t q = 0; q < n; ++q)
+      wall_law_.push_back(WallLaw<T>(LinearNormal<T>::make(wall_stiffness(q)), mat_.friction_ice_structure(),
+                                     ViscousDamping<T>::make(mat_.contact_damping)));
     wall_force_.assign(n, Vec3<T>::Zero());
     crush_.assign(n, T(0));
     crush_step_.assign(n, T(0));
@@ -223,6 +228,42 @@ private:
     margin_ = T(0.2) * min_contact_radius();
     dt_ = stable_step();
     search();
+  }
+
+  /// Block q's vertical extent [m]: its side along the local axis nearest the vertical.
+  T height_of(std::size_t q) const noexcept {
+    const Mat3<T> R = p_.orientation[q].toRotationMatrix();
+    int k = 0;
+    for (int a = 1; a < 3; ++a)
+      if (std::abs(R(2, a)) > std::abs(R(2, k))) k = a;
+    return T(2) * field_.blocks[q].half[k];
+  }
+
+  /// Block q's footprint relative to the lighthouse axis: the rectangle of its two other local
+  /// axes, turned by their yaw (a tilt shortens it by cos(tilt): ignored, rubble tilts little).
+  Footprint<T> footprint(std::size_t q) const noexcept {
+    const Mat3<T> R = p_.orientation[q].toRotationMatrix();
+    int k = 0;
+    for (int a = 1; a < 3; ++a)
+      if (std::abs(R(2, a)) > std::abs(R(2, k))) k = a;
+    const int a = (k + 1) % 3, b = (k + 2) % 3;
+    T ux = R(0, a), uy = R(1, a);
+    const T len = std::hypot(ux, uy);
+    if (len > T(0)) {
+      ux /= len;
+      uy /= len;
+    } else {
+      ux = T(1);
+      uy = T(0);
+    }
+    const Vec3<T>& h = field_.blocks[q].half;
+    return {p_.position[q][0], p_.position[q][1] - structure_y_, ux, uy, h[a], h[b]};
+  }
+
+  /// The elastic stiffness of block q against the wall [N/m]: E* H, a block pressed over its
+  /// height (its elastic indentation is a small fraction of the crushing depth).
+  T wall_stiffness(std::size_t q) const noexcept {
+    return mat_.block_structure().effective_modulus() * T(2) * field_.blocks[q].half[2];
   }
 
   T min_contact_radius() const noexcept {
@@ -251,9 +292,9 @@ private:
     for (std::size_t q = 0; q < n; ++q) {
       const Block<T>& b = field_.blocks[q];
       const T heave = hydro_.spring_stiffness(T(2) * b.half[2], T(8) * b.half.prod());
-      // a contact as stiff as Hertz at a 2 % overlap of the radius, a few at a time
+      // the wall's spring, and block contacts as stiff as Hertz at a 2 % overlap of the radius, a few at a time
       const T r = b.contact_radius;
-      const T kc = T(6) * T(2) * wall_contact_.normal().effective_modulus() * std::sqrt(r * T(0.02) * r);
+      const T kc = wall_stiffness(q) + T(6) * T(2) * block_contact_.normal().effective_modulus() * std::sqrt(r * T(0.02) * r);
       w2 = std::max(w2, T(2) * (kt[q] + heave + kc) / p_.mass[q]);
       w2 = std::max(w2, T(2) * (kr[q] + kc * r * r) / p_.inertia[q].minCoeff());
     }
@@ -360,12 +401,14 @@ private:
       ContactKinematics<T, 3> kin;
       kin.effective_radius = effective_radius(ri, rj);
       T elastic = g.penetration - s.plastic;
+      bool crushing = false;
       if (opt_.crushing && elastic > T(0)) { // crushing at C_x over the smaller block's face
         const T cap = mat_.compressive * std::min(face_area_[i], face_area_[j]);
         const T limit = hertz_overlap(cap, block_contact_.normal().effective_modulus(), kin.effective_radius);
         if (elastic > limit) {
           s.plastic = g.penetration - limit;
           elastic = limit;
+          crushing = true;
         }
       }
       if (!(elastic > T(0))) {
@@ -374,6 +417,9 @@ private:
       }
       kin.overlap = elastic;
       kin.normal_speed = rel.dot(g.normal); // i moving toward j closes the gap
+      // the dashpot damps the elastic overlap: while the contact crushes that overlap stays put,
+      // so no damping force adds to the crushing strength
+      if (crushing) kin.normal_speed = std::min(kin.normal_speed, T(0));
       kin.tangential_velocity = rel - rel.dot(g.normal) * g.normal;
       kin.effective_mass = effective_mass(p_.mass[i], p_.mass[j]);
       const ContactResult<T, 3> r = block_contact_.update(project_spring(s.spring, Vec3<T>(g.normal)), kin, dt_);
@@ -385,56 +431,59 @@ private:
   }
 
   void body_forces() {
-    const Lighthouse<T> house{field_.spec.structure_radius};
     const std::ptrdiff_t n = std::ptrdiff_t(p_.size());
     const T D = mat_.mass_damping;
     scene::parallel_for(n, [&](std::ptrdiff_t qq) {
       const std::size_t q = std::size_t(qq);
-      panel_of_[q] = -1;
-      panel_part_[q] = T(0);
+      touches_[q] = 0;
+      panel_part_[q].fill(T(0));
       wall_force_[q].setZero();
       crush_step_[q] = T(0);
       if (opt_.structure && !eroded_[q]) {
-        const Vec3<T> axis(T(0), structure_y_, T(0));
-        const WallContact<T> w = house.contact(p_.position[q] - axis, p_.radius[q]);
-        T elastic = w.overlap - crush_[q];
-        const T Rc = p_.radius[q] * house.radius / (p_.radius[q] + house.radius);
-        const T Reff = std::sqrt(p_.radius[q] * Rc); // the two principal curvatures of a sphere on a cylinder
-        if (opt_.crushing && elastic > T(0)) { // the block crushes at C_x over its face
-          const T cap = mat_.compressive * face_area_[q];
-          const T limit = hertz_overlap(cap, wall_contact_.normal().effective_modulus(), Reff);
+        const WallCrush<T> w = crush_footprint(footprint(q), field_.spec.structure_radius);
+        const T H = height_of(q);
+        T elastic = w.depth - crush_[q];
+        if (w.through) elastic = T(0);
+        bool crushing = false;
+        if (opt_.crushing && elastic > T(0)) { // the entered part crushes at C_x over H times the chord
+          const T limit = mat_.compressive * H * w.chord / wall_law_[q].normal().stiffness();
           if (elastic > limit) {
-            crush_step_[q] = cap * (w.overlap - limit - crush_[q]);
-            crush_[q] = w.overlap - limit;
+            crushing = true;
+            crush_step_[q] = mat_.compressive * H * w.chord * (elastic - limit);
+            crush_[q] = w.depth - limit;
             elastic = limit;
-            if (crush_[q] > opt_.erosion * T(2) * p_.radius[q]) { // crushed through: eroded (LS-DYNA's eroding contact)
-              eroded_[q] = 1;
-              p_.prescribe(q, Vec3<T>::Zero());
-              wall_springs_[q] = {};
-              return;
-            }
           }
         }
+        if (w.depth > T(0) && (w.through || crush_[q] > opt_.erosion * w.extent)) { // crushed through: eroded (LS-DYNA's eroding contact)
+          eroded_[q] = 1;
+          p_.prescribe(q, Vec3<T>::Zero());
+          wall_springs_[q] = {};
+          return;
+        }
         if (elastic > T(0)) {
-          const Vec3<T> arm = -p_.radius[q] * w.normal;
+          const Vec3<T> nw(w.normal_x, w.normal_y, T(0));
+          const Vec3<T> axis(T(0), structure_y_, T(0));
+          const Vec3<T> on_wall = axis + field_.spec.structure_radius * nw + Vec3<T>(T(0), T(0), p_.position[q][2]);
+          const Vec3<T> arm = on_wall - p_.position[q];
           const Vec3<T> vc = ground_velocity(q) + p_.angular_velocity[q].cross(arm); // the wall is at rest on the ground
           ContactKinematics<T, 3> k;
           k.overlap = elastic;
-          k.normal_speed = -vc.dot(w.normal);
-          k.tangential_velocity = vc - vc.dot(w.normal) * w.normal;
-          k.effective_radius = Reff;
+          k.normal_speed = crushing ? std::min(-vc.dot(nw), T(0)) : -vc.dot(nw); // as for block contacts
+          k.tangential_velocity = vc - vc.dot(nw) * nw;
+          k.effective_radius = T(1); // ignored by the linear law
           k.effective_mass = p_.mass[q];
-          const auto spring = project_spring(wall_springs_[q], Vec3<T>(w.normal));
-          const ContactResult<T, 3> r = wall_contact_.update(spring, k, dt_);
+          const ContactResult<T, 3> r = wall_law_[q].update(project_spring(wall_springs_[q], nw), k, dt_);
           wall_springs_[q] = r.spring;
-          const Vec3<T> F = r.normal_force * w.normal + r.tangential_force; // on the block
+          const Vec3<T> F = r.normal_force * nw + r.tangential_force; // on the block
           p_.force[q] += F;
           p_.torque[q] += arm.cross(F);
           wall_force_[q] = -F;
-          const int panel = Lighthouse<T>::panel(w.normal);
-          if (panel >= 0) {
-            panel_of_[q] = panel;
-            panel_part_[q] = F.dot(Lighthouse<T>::panel_normal(panel)); // pressing the panel inward
+          for (int i = 0; i < panel_count; ++i) { // each panel measures its share of the arc along its own normal
+            const T share = panel_share(i, w.arc_from, w.arc_to);
+            if (share > T(0)) {
+              touches_[q] = 1;
+              panel_part_[q][std::size_t(i)] = share * F.dot(Lighthouse<T>::panel_normal(i));
+            }
           }
         } else {
           wall_springs_[q] = {};
@@ -448,7 +497,8 @@ private:
     panels_.fill(T(0));
     structure_force_.setZero();
     for (std::size_t q = 0; q < p_.size(); ++q) {
-      if (panel_of_[q] >= 0) panels_[std::size_t(panel_of_[q])] += panel_part_[q];
+      if (touches_[q])
+        for (int i = 0; i < panel_count; ++i) panels_[std::size_t(i)] += panel_part_[q][std::size_t(i)];
       structure_force_ += wall_force_[q];
       crush_dissipated_ += crush_step_[q];
     }
@@ -487,7 +537,7 @@ private:
   Field<T> field_;
   RubbleMaterial<T> mat_;
   RunOptions<T> opt_;
-  ContactLaw<T> block_contact_, wall_contact_;
+  ContactLaw<T> block_contact_;
   BuoyancyDrag<T> hydro_;
   scene::Newton<T> newton_{};
   scene::Particles<T> p_;
@@ -500,8 +550,9 @@ private:
   scene::NeighbourSearch<T> searcher_;
   std::vector<Vec3<T>> searched_at_;
   std::vector<TangentialSpring<T, 3>> wall_springs_;
-  std::vector<int> panel_of_;
-  std::vector<T> panel_part_;
+  std::vector<WallLaw<T>> wall_law_;
+  std::vector<std::uint8_t> touches_;
+  std::vector<Panels> panel_part_;
   std::vector<Vec3<T>> wall_force_;
   std::vector<T> crush_, crush_step_, face_area_;
   std::vector<std::uint8_t> eroded_;

@@ -156,11 +156,54 @@ TEMPLATE_TEST_CASE("the 9 panels: panel 5 faces the drift, 18 degrees each, 162 
   CHECK(g.y == Approx(2 * 500 * std::cos(36 * 3.14159265358979 / 180)).epsilon(1e-5));
   CHECK(std::abs(g.x) < 1e-3);
   CHECK(g.total == Approx(double(g.y)));
-  // contact geometry: a sphere just touching the wall, and the point on the wall
-  const H house{};
-  const auto c = house.contact(Vec3<T>(T(0), T(-4.0), T(0.1)), T(0.3));
-  CHECK(c.overlap == Approx(0.05).margin(1e-5));
-  CHECK(c.normal[1] == Approx(-1));
-  CHECK(c.point[1] == Approx(-3.75));
-  CHECK(c.point[2] == Approx(0.1));
+}
+
+TEMPLATE_TEST_CASE("a block's footprint against the wall: depth, crushed chord, normal, panels", "[rubble][lighthouse]", float, double) {
+  using T = TestType;
+  const double R = 3.75, pi = 3.14159265358979;
+  // float: coordinates of a few m carry 5e-7 m; the chord from sqrt(depth) amplifies it near 0
+  const double tol = std::is_same_v<T, float> ? 2e-4 : 1e-10;
+  // a 0.76 m square face-on straight ahead, its front face d into the wall: the wall's chord
+  // 2 sqrt(2 R d - d^2) while it is narrower than the face, the face width once wider
+  for (const double d : {1e-3, 0.01, 0.019, 0.05, 0.3}) {
+    const Footprint<T> f{T(0), T(-(R - d + 0.38)), T(1), T(0), T(0.38), T(0.38)};
+    const WallCrush<T> c = crush_footprint(f, T(R));
+    CHECK(double(c.depth) == Approx(d).margin(tol));
+    const double chord = std::min(2 * std::sqrt(2 * R * d - d * d), 0.76);
+    CHECK(double(c.chord) == Approx(chord).margin(std::is_same_v<T, float> ? 2e-3 : 1e-9));
+    CHECK(double(c.normal_y) == Approx(-1).margin(tol));
+    CHECK(double(c.extent) == Approx(0.76).margin(tol));
+    CHECK_FALSE(c.through);
+    CHECK(double(panel_share<T>(4, c.arc_from, c.arc_to)) == Approx(1)); // all on panel 5
+  }
+  // apart: no contact
+  CHECK(crush_footprint(Footprint<T>{T(0), T(-4.2), T(1), T(0), T(0.38), T(0.38)}, T(R)).depth < T(0));
+  // wholly inside the wall: crushed through
+  CHECK(crush_footprint(Footprint<T>{T(0), T(-3.0), T(1), T(0), T(0.38), T(0.38)}, T(R)).through);
+  // rotation invariance about the axis: turning block and footprint axis by the same angle
+  // keeps depth and chord and turns the normal with them; the panel arc moves by that angle
+  const Footprint<T> f0{T(0.9), T(-3.9), T(0.96), T(0.28), T(0.38), T(0.5)};
+  const WallCrush<T> c0 = crush_footprint(f0, T(R));
+  REQUIRE(c0.depth > T(0));
+  REQUIRE(c0.chord > T(0));
+  for (const double a : {0.3, -0.7, 2.0}) {
+    const T ca = T(std::cos(a)), sa = T(std::sin(a));
+    const Footprint<T> f{ca * f0.x - sa * f0.y, sa * f0.x + ca * f0.y, ca * f0.ux - sa * f0.uy, sa * f0.ux + ca * f0.uy,
+                         f0.half_u, f0.half_w};
+    const WallCrush<T> c = crush_footprint(f, T(R));
+    CHECK(double(c.depth) == Approx(double(c0.depth)).margin(tol));
+    CHECK(double(c.chord) == Approx(double(c0.chord)).margin(10 * tol));
+    CHECK(double(c.normal_x) == Approx(double(ca * c0.normal_x - sa * c0.normal_y)).margin(10 * tol));
+    CHECK(double(c.normal_y) == Approx(double(sa * c0.normal_x + ca * c0.normal_y)).margin(10 * tol));
+    CHECK(double(c.arc_to - c.arc_from) == Approx(double(c0.arc_to - c0.arc_from)).margin(10 * tol));
+  }
+  // the shares of an arc over the panels sum to 1 inside the 162 degrees; an arc across the
+  // boundary of panels 5 and 6 splits by angle
+  const T w = T(18 * pi / 180);
+  T sum = 0;
+  for (int i = 0; i < 9; ++i) sum += panel_share<T>(i, T(-0.2), T(0.4));
+  CHECK(double(sum) == Approx(1).margin(1e-6));
+  CHECK(double(panel_share<T>(4, w / 2 - T(0.01), w / 2 + T(0.03))) == Approx(0.25).margin(1e-5));
+  CHECK(double(panel_share<T>(5, w / 2 - T(0.01), w / 2 + T(0.03))) == Approx(0.75).margin(1e-5));
+  CHECK(double(panel_share<T>(8, T(1.6), T(1.7))) == 0); // beyond 81 degrees: no panel
 }
