@@ -3,6 +3,8 @@
 // events. run_cli() is the whole program (main() only calls it), so tests drive it directly.
 #include "simulation.hpp"
 
+#include <icefrac/measure/statistics.hpp>
+
 #include <scene/output.hpp>
 #include <scene/parallel.hpp>
 
@@ -47,23 +49,11 @@ struct Config {
   bool single = false;      ///< float instead of double (not offered: float cannot resolve the bond strains, see tests/rubble)
 };
 
-/// The statistics of one force history [same unit as the history].
-struct Stats {
-  double peak = 0, mean = 0, std = 0;
-};
-inline Stats statistics(const std::vector<double>& x) {
-  Stats s;
-  if (x.empty()) return s;
-  double sum = 0;
-  for (double v : x) {
-    s.peak = std::max(s.peak, v);
-    sum += v;
-  }
-  s.mean = sum / double(x.size());
-  double q = 0;
-  for (double v : x) q += (v - s.mean) * (v - s.mean);
-  s.std = std::sqrt(q / double(x.size())); // population std over the record, as a signal statistic
-  return s;
+using Stats = WindowStatistics<double>; ///< peak, mean, population std of a history
+
+/// The statistics of a whole history x sampled at t.
+inline Stats statistics(const std::vector<double>& t, const std::vector<double>& x) {
+  return x.empty() ? Stats{} : window_statistics<double>(t, x, t.front(), t.back());
 }
 
 /// What one run produced (also what the tests read).
@@ -162,6 +152,8 @@ template <class T> Outcome run(const Config& c, bool write) {
 
   scene::Progress progress("rubble " + c.sim, total_steps, !c.quiet);
   const double window = 1.0 / sampling_rate;
+  const T theta = deg(T(ev.drift_direction_deg));
+  const PanelLayout<T> layout = panel_layout(theta);
   double next_sample = window, acc_time = 0;
   std::array<double, panel_count> acc{};
   if (write) scene::catch_interrupt();
@@ -181,16 +173,16 @@ template <class T> Outcome run(const Config& c, bool write) {
         mean[std::size_t(i)] = acc[std::size_t(i)] / acc_time;
         meanT[std::size_t(i)] = T(mean[std::size_t(i)]);
       }
-      const GlobalLoad<T> g = resolve_panels(meanT);
+      const PanelResultant<T> g = layout.resolve(std::span<const T>(meanT), theta, T(0));
       o.time.push_back(double(rubble.time()));
       o.panel.push_back(mean);
-      o.px.push_back(double(g.x));
-      o.py.push_back(double(g.y));
-      o.pt.push_back(double(g.total));
+      o.px.push_back(double(g.Px));
+      o.py.push_back(double(g.Py));
+      o.pt.push_back(double(g.Pt));
       if (csv) {
         std::vector<double> row{double(rubble.time())};
         row.insert(row.end(), mean.begin(), mean.end());
-        row.insert(row.end(), {double(g.x), double(g.y), double(g.total)});
+        row.insert(row.end(), {double(g.Px), double(g.Py), double(g.Pt)});
         csv->row(row);
       }
       acc.fill(0);
@@ -221,11 +213,11 @@ template <class T> Outcome run(const Config& c, bool write) {
   }
   std::vector<double> mn(o.pt.size());
   for (std::size_t k = 0; k < o.pt.size(); ++k) mn[k] = o.pt[k] * 1e-6;
-  o.total = statistics(mn);
+  o.total = statistics(o.time, mn);
   for (int i = 0; i < panel_count; ++i) {
     std::vector<double> line(o.panel.size());
     for (std::size_t k = 0; k < o.panel.size(); ++k) line[k] = o.panel[k][std::size_t(i)] / panel_width * 1e-3;
-    o.line_load[std::size_t(i)] = statistics(line);
+    o.line_load[std::size_t(i)] = statistics(o.time, line);
   }
   o.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
@@ -252,7 +244,7 @@ template <class T> Outcome run(const Config& c, bool write) {
     j["simulated_time_s"] = o.simulated;
     j["peak_force_mn"] = o.total.peak;
     j["mean_force_mn"] = o.total.mean;
-    j["std_force_mn"] = o.total.std;
+    j["std_force_mn"] = o.total.stdev;
     j["measured"] = {{"peak_force_mn", meas.peak_mn}, {"mean_force_mn", meas.mean_mn}, {"std_force_mn", meas.std_mn},
                      {"source", c.event == 1 ? "seed 001 Table 10" : "seed 001 Table 11"}};
     j["paper_simulation"] = {{"peak_force_mn", sim->paper_peak_mn}, {"mean_force_mn", sim->paper_mean_mn},
@@ -263,7 +255,7 @@ template <class T> Outcome run(const Config& c, bool write) {
       panels.push_back({{"panel", i + 1},
                         {"mean_kn_per_m", s.mean},
                         {"max_kn_per_m", s.peak},
-                        {"std_kn_per_m", s.std},
+                        {"std_kn_per_m", s.stdev},
                         {"measured_mean_kn_per_m", mp.mean[std::size_t(i)]},
                         {"measured_max_kn_per_m", mp.max[std::size_t(i)]},
                         {"measured_std_kn_per_m", mp.std[std::size_t(i)]}});
@@ -293,7 +285,7 @@ template <class T> Outcome run(const Config& c, bool write) {
       pc << "panel,icefrac_mean,icefrac_max,icefrac_std,measured_mean,measured_max,measured_std\n";
       for (int i = 0; i < panel_count; ++i)
         pc << i + 1 << ',' << o.line_load[std::size_t(i)].mean << ',' << o.line_load[std::size_t(i)].peak << ','
-           << o.line_load[std::size_t(i)].std << ',' << mp.mean[std::size_t(i)] << ',' << mp.max[std::size_t(i)] << ','
+           << o.line_load[std::size_t(i)].stdev << ',' << mp.mean[std::size_t(i)] << ',' << mp.max[std::size_t(i)] << ','
            << mp.std[std::size_t(i)] << '\n';
     }
     if (scene::have_program("gnuplot")) {
@@ -340,7 +332,7 @@ inline std::string comparison_table(const Config& c, const Outcome& o) {
   };
   row("peak", m.peak_mn, sim->paper_peak_mn, o.total.peak);
   row("mean", m.mean_mn, sim->paper_mean_mn, o.total.mean);
-  row("std", m.std_mn, sim->paper_std_mn, o.total.std);
+  row("std", m.std_mn, sim->paper_std_mn, o.total.stdev);
   return s.str();
 }
 

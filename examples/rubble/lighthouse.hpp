@@ -14,6 +14,7 @@
 
 #include <icefrac/core/angle.hpp>
 #include <icefrac/core/tensor.hpp>
+#include <icefrac/measure/panels.hpp>
 
 #include <algorithm>
 #include <array>
@@ -126,21 +127,14 @@ template <class T> T panel_share(int index, T from, T to) noexcept {
   return std::max(T(0), std::min(hi, to) - std::max(lo, from)) / (to - from);
 }
 
-/// The global load of 9 panel forces p_i [N] (each pressing its panel inward, >= 0 in
-/// compression): the vector sum of p_i along each panel's inward normal, in the drift frame.
-/// P_y along the drift, P_x across it, P_t = |(P_x, P_y)| (seed 001 eq 1 with the geometry of
-/// eq 2-5 written as vectors; ice-structure friction is measured by no panel, so mu = 0).
-template <class T> struct GlobalLoad {
-  T x, y, total;
-};
-template <class T> GlobalLoad<T> resolve_panels(const std::array<T, panel_count>& p) noexcept {
-  T px = 0, py = 0;
-  for (int i = 0; i < panel_count; ++i) {
-    const Vec3<T> inward = -Lighthouse<T>::panel_normal(i);
-    px += p[std::size_t(i)] * inward[0];
-    py += p[std::size_t(i)] * inward[1];
-  }
-  return {px, py, std::hypot(px, py)};
+/// The panels as the library's layout (icefrac/measure/panels.hpp): panel i centred at the
+/// azimuth theta - (n - i) alpha_0 (eq 3-4), for ice drifting from theta [rad]. Its resolve(p,
+/// theta, 0) is the global load: P_y along e(theta), towards the oncoming ice (a head-on load is
+/// negative, as eq 2 gives it), P_x across, P_t (mu = 0: ice-structure friction is measured by no
+/// panel).
+template <class T> PanelLayout<T> panel_layout(T theta) {
+  const T a0 = deg(T(panel_angle_deg));
+  return PanelLayout<T>(panel_count, a0, theta - T(panel_facing_drift - 1) * a0);
 }
 
 } // namespace icefrac::rubble

@@ -144,18 +144,23 @@ TEMPLATE_TEST_CASE("the 9 panels: panel 5 faces the drift, 18 degrees each, 162 
   CHECK(H::panel_normal(0)[0] > T(0.9));
   // the arc of one panel is 1.18 m, the printed width 1.21 m within 3 %
   CHECK(3.75 * 18 * 3.14159265358979 / 180 == Approx(panel_width).epsilon(0.03));
-  // a contact straight ahead loads panel 5 and P_y only; symmetric panels cancel in P_x
+  // the library's layout with panel 5 centred on the drift from 45 degrees: a load on panel 5
+  // alone is head-on (P_y = -p, eq 2's sign), symmetric panels cancel in P_x
+  const T theta = T(45 * 3.14159265358979 / 180);
+  const PanelLayout<T> layout = panel_layout(theta);
+  for (int i = 0; i < 9; ++i) // the same panel normals as the scene's own geometry
+    CHECK(double(std::remainder(layout.centre(i + 1) - theta - H::angle(H::panel_normal(i)), T(2 * 3.14159265358979))) ==
+          Approx(0).margin(1e-5));
   std::array<T, 9> p{};
   p[4] = T(1000);
-  auto g = resolve_panels(p);
-  CHECK(g.y == Approx(1000));
-  CHECK(std::abs(g.x) < 1e-3);
+  auto g = layout.resolve(std::span<const T>(p), theta, T(0));
+  CHECK(double(g.Py) == Approx(-1000).epsilon(1e-6));
+  CHECK(std::abs(double(g.Px)) < 1e-3);
   p = {};
   p[2] = p[6] = T(500);
-  g = resolve_panels(p);
-  CHECK(g.y == Approx(2 * 500 * std::cos(36 * 3.14159265358979 / 180)).epsilon(1e-5));
-  CHECK(std::abs(g.x) < 1e-3);
-  CHECK(g.total == Approx(double(g.y)));
+  g = layout.resolve(std::span<const T>(p), theta, T(0));
+  CHECK(double(g.Pt) == Approx(2 * 500 * std::cos(36 * 3.14159265358979 / 180)).epsilon(1e-5));
+  CHECK(std::abs(double(g.Px)) < 1e-3);
 }
 
 TEMPLATE_TEST_CASE("a block's footprint against the wall: depth, crushed chord, normal, panels", "[rubble][lighthouse]", float, double) {
