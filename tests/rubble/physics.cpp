@@ -107,6 +107,43 @@ TEMPLATE_TEST_CASE("one cohesive bond pulled apart dissipates G times its area",
   }
 }
 
+TEST_CASE("a held block crushes against the wall at C_x over its height times the wall's chord", "[rubble][crushing]") {
+  using T = double; // see the drift test
+  const T b = T(0.76), R = T(lighthouse_diameter / 2), gap = T(0.05);
+  const auto m = material<T>();
+  RunOptions<T> opt;
+  opt.drift_speed = T(0.25);
+  // straight ahead of the axis, held (a boundary block): the wall comes at -V and enters its face
+  Block<T> blk = cube<T>(Vec3<T>(T(0), -(R + gap + b / 2), T(0)), b);
+  blk.boundary = true;
+  Rubble<T> r(blocks_field<T>({blk}, b), m, opt);
+  T checked = 0;
+  while (r.time() < T(2.4)) {
+    r.step();
+    const T d = opt.drift_speed * (r.time() - r.dt()) - gap; // how far the wall had entered the face when the forces were computed
+    if (d < T(0.01)) continue;
+    // the crushing force of the entered part: C_x H chord, chord = 2 sqrt(2 R d - d^2) up to the
+    // face width; the elastic indentation C_x H chord / (E* H) (< 1e-4 m) is neglected
+    const T chord = std::min(T(2) * std::sqrt(T(2) * R * d - d * d), b);
+    const T expect = m.compressive * b * chord;
+    T panels = 0;
+    for (T p : r.panel_forces()) panels += p;
+    REQUIRE(panels == Approx(expect).epsilon(2e-3)); // d lags by at most one step, 5e-5 m
+    CHECK(r.structure_force()[1] == Approx(expect).epsilon(2e-3)); // pushed along the drift
+    checked += 1;
+    if (r.is_eroded(0)) break;
+  }
+  CHECK(checked > 100);
+  // crushed through: eroded once the crushed depth reaches the block's extent along the normal
+  // (b here; before the wall holds the whole footprint, at b + R - sqrt(R^2 - b^2/4)), and the
+  // load is gone
+  while (r.time() < T(4.5) && !r.is_eroded(0)) r.step();
+  CHECK(r.is_eroded(0));
+  CHECK(opt.drift_speed * (r.time() - r.dt()) - gap == Approx(double(b)).margin(1e-3));
+  r.step();
+  for (T p : r.panel_forces()) CHECK(p == 0);
+}
+
 // The field scenes run in double only: a bond's elastic stretch under the water's forces (a few
 // N on 1.5e8 N/m per point: 3e-8 m) is below the float ulp of a coordinate of 8 m (1e-6 m), so
 // in float the blocks cannot feel their bonds (tried: the field shakes itself apart). The
