@@ -46,7 +46,6 @@ struct Config {
   std::string out = "runs/rubble";
   double vtk_interval = -1; ///< [s]; 0: none; < 0: about 10 snapshots
   bool quiet = false;
-  bool single = false;      ///< float instead of double (not offered: float cannot resolve the bond strains, see tests/rubble)
 };
 
 using Stats = WindowStatistics<double>; ///< peak, mean, population std of a history
@@ -69,24 +68,29 @@ struct Outcome {
   long steps = 0;
 };
 
-/// Fills the preset's values into every option the user left unset.
+/// Fills the preset's values into every option the user left unset. Both presets use the
+/// paper's fine blocks (200 mm in plan, n_z = h / element_z layers: section 4) where the
+/// structure meets the field, because the field fails at the peak load only when the blocks
+/// resolve the crack pattern (README, the trade); they differ in the size of the fine zone, the
+/// simulated time and the mass scaling.
 inline void apply_preset(Config& c) {
   const Event& ev = event(c.event);
-  if (c.preset == "paper") { // seed 001 section 4-5: 200 x 200 mm blocks, 60 s
-    if (c.block < 0) c.block = paper_block_size;
-    if (c.layers < 0) c.layers = int(std::lround(ev.thickness / ev.element_z));
+  if (c.block < 0) c.block = paper_block_size;
+  if (c.layers < 0) c.layers = int(std::lround(ev.thickness / ev.element_z));
+  if (c.preset == "paper") { // seed 001 sections 4-5: the cohesive part wide and deep, 60 s
     if (c.coarsening < 0) c.coarsening = 4;
     if (c.duration < 0) c.duration = paper_simulated_time;
-  } else { // default: one layer of cubes of side h, 12 s (3 m of penetration in event 1), mass scaling 4
-    if (c.block < 0) c.block = ev.thickness;
-    if (c.layers < 0) c.layers = 1;
-    if (c.coarsening < 0) c.coarsening = 2;
-    if (c.duration < 0) c.duration = 12;
+    if (c.mass_scaling < 0) c.mass_scaling = 1;
+    if (c.fine_half_width < 0) c.fine_half_width = 1.5 * lighthouse_diameter;
+    if (c.fine_depth < 0) c.fine_depth = ev.drift_speed * c.duration + 2 * lighthouse_diameter;
+  } else { // default: a fine zone 1.5 m wider than the structure on each side and 2 m deeper
+    // than the penetration, coarse blocks of 1.6 m, 4 s, mass scaling 4
+    if (c.coarsening < 0) c.coarsening = 8;
+    if (c.duration < 0) c.duration = 4;
     if (c.mass_scaling < 0) c.mass_scaling = 4;
+    if (c.fine_half_width < 0) c.fine_half_width = lighthouse_diameter / 2 + 1.5;
+    if (c.fine_depth < 0) c.fine_depth = ev.drift_speed * c.duration + 2;
   }
-  if (c.mass_scaling < 0) c.mass_scaling = 1;
-  if (c.fine_half_width < 0) c.fine_half_width = 1.5 * lighthouse_diameter;
-  if (c.fine_depth < 0) c.fine_depth = ev.drift_speed * c.duration + 2 * lighthouse_diameter;
   if (c.sim.empty()) c.sim = std::string(default_simulation(c.event));
 }
 
@@ -229,7 +233,7 @@ template <class T> Outcome run(const Config& c, bool write) {
     j["event_id"] = std::string(ev.id);
     j["sim"] = c.sim;
     j["preset"] = c.preset;
-    j["scalar"] = c.single ? "float" : "double";
+    j["scalar"] = "double"; // float cannot resolve the bond strains (tests/rubble, the drift test)
     j["blocks"] = o.blocks;
     j["fine_blocks"] = o.fine_blocks;
     j["bonds"] = o.bonds;
@@ -344,7 +348,9 @@ inline int run_cli(int argc, const char* const* argv) {
   app.add_option("--event", c.event, "sub-load event of seed 001 Table 1: 1 (0603_0600) or 2 (2103_0900)")
       ->check(CLI::IsMember({1, 2}));
   app.add_option("--sim", c.sim, "parameter set of seed 001 Table 7 (1-1..1-6) or Table 8 (2-1..2-7); default 1-1 / 2-1");
-  app.add_option("--preset", c.preset, "default (cubes of side h, 12 s, mass scaling 4) or paper (200 mm blocks, 60 s)")
+  app.add_option("--preset", c.preset,
+                 "default (200 mm blocks in a fine zone 1.5 m wider than the structure on each side, 4 s, mass "
+                 "scaling 4) or paper (200 mm blocks in a 22.5 m wide fine zone, 60 s, no mass scaling)")
       ->check(CLI::IsMember({"default", "paper"}));
   app.add_option("--duration", c.duration, "simulated time [s]")->check(CLI::Range(1e-6, 1e6));
   app.add_option("--block", c.block, "plan size of the fine blocks [m]")->check(CLI::Range(1e-6, 1e6));
@@ -380,7 +386,7 @@ inline int run_cli(int argc, const char* const* argv) {
       throw std::invalid_argument("--sim " + c.sim + " belongs to event " + std::to_string(sim->event) + ", not to --event " +
                                   std::to_string(c.event));
     c.sim = std::string(sim->name);
-    const Outcome o = c.single ? run<float>(c, true) : run<double>(c, true);
+    const Outcome o = run<double>(c, true);
     std::cout << "icefrac-rubble: event " << event(c.event).id << ", sim " << c.sim << ", " << o.blocks << " blocks ("
               << o.fine_blocks << " fine), " << o.bonds << " bonds (" << o.bonds_left << " left), " << o.simulated
               << " s simulated in " << o.wall << " s, run folder " << c.out << "\n\n"

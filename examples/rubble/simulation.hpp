@@ -5,6 +5,12 @@
 // (eq 22), the outer ring driven at the drift speed, and the rigid lighthouse whose 9 panels
 // record the force normal to their faces. Leapfrog with rotations from the scene kit.
 //
+// A block meets the lighthouse with its box footprint, not its contact sphere: the part the wall
+// has entered crushes at C_x over the block's height times the wall's chord inside the footprint
+// (seed 001 eq 6-7 over the true contact area), behind a stiff elastic spring E* H; friction is
+// the ice-structure set. The contact dashpot damps only the elastic overlap, so it adds nothing
+// while a block crushes. A block crushed through its extent is eroded.
+//
 // The scene is integrated in the frame that drifts with the field (Galilean): the field starts at
 // rest, its driven ring is held at rest, and the lighthouse moves at -V along Y. Positions of
 // blocks at rest then never accumulate rounding (bond separations are fractions of a mm on
@@ -230,23 +236,24 @@ private:
     search();
   }
 
-  /// Block q's vertical extent [m]: its side along the local axis nearest the vertical.
-  T height_of(std::size_t q) const noexcept {
-    const Mat3<T> R = p_.orientation[q].toRotationMatrix();
+  /// The local axis of rotation R nearest the vertical.
+  static int vertical_axis(const Mat3<T>& R) noexcept {
     int k = 0;
     for (int a = 1; a < 3; ++a)
       if (std::abs(R(2, a)) > std::abs(R(2, k))) k = a;
-    return T(2) * field_.blocks[q].half[k];
+    return k;
+  }
+
+  /// Block q's vertical extent [m]: its side along the local axis nearest the vertical.
+  T height_of(std::size_t q) const noexcept {
+    return T(2) * field_.blocks[q].half[vertical_axis(p_.orientation[q].toRotationMatrix())];
   }
 
   /// Block q's footprint relative to the lighthouse axis: the rectangle of its two other local
   /// axes, turned by their yaw (a tilt shortens it by cos(tilt): ignored, rubble tilts little).
   Footprint<T> footprint(std::size_t q) const noexcept {
     const Mat3<T> R = p_.orientation[q].toRotationMatrix();
-    int k = 0;
-    for (int a = 1; a < 3; ++a)
-      if (std::abs(R(2, a)) > std::abs(R(2, k))) k = a;
-    const int a = (k + 1) % 3, b = (k + 2) % 3;
+    const int k = vertical_axis(R), a = (k + 1) % 3, b = (k + 2) % 3;
     T ux = R(0, a), uy = R(1, a);
     const T len = std::hypot(ux, uy);
     if (len > T(0)) {

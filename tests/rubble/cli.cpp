@@ -37,7 +37,9 @@ TEST_CASE("a tiny run writes summary.json, history.csv, vtk/ and the pictures", 
   const fs::path dir = fs::temp_directory_path() / ("icefrac_rubble_cli_test_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   const std::string out = dir.string();
-  REQUIRE(call({"--duration", "0.3", "--width", "8", "--length", "8", "--out", out.c_str(), "--quiet", "--threads", "1"}) == 0);
+  // coarse blocks: this checks the run folder, not the physics (seconds, also under asan)
+  REQUIRE(call({"--duration", "0.3", "--width", "8", "--length", "8", "--block", "0.76", "--layers", "1", "--coarsening",
+                "2", "--out", out.c_str(), "--quiet", "--threads", "1"}) == 0);
   CHECK(fs::exists(dir / "summary.json"));
   CHECK(fs::exists(dir / "history.csv"));
   CHECK(fs::exists(dir / "vtk"));
