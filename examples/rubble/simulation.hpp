@@ -236,24 +236,15 @@ private:
     search();
   }
 
-  /// The local axis of rotation R nearest the vertical.
-  static int vertical_axis(const Mat3<T>& R) noexcept {
-    int k = 0;
-    for (int a = 1; a < 3; ++a)
-      if (std::abs(R(2, a)) > std::abs(R(2, k))) k = a;
-    return k;
-  }
-
-  /// Block q's vertical extent [m]: its side along the local axis nearest the vertical.
-  T height_of(std::size_t q) const noexcept {
-    return T(2) * field_.blocks[q].half[vertical_axis(p_.orientation[q].toRotationMatrix())];
-  }
-
-  /// Block q's footprint relative to the lighthouse axis: the rectangle of its two other local
-  /// axes, turned by their yaw (a tilt shortens it by cos(tilt): ignored, rubble tilts little).
-  Footprint<T> footprint(std::size_t q) const noexcept {
+  /// Block q's footprint relative to the lighthouse axis and its vertical extent H [m]. The
+  /// footprint is the rectangle of the two local axes away from the one nearest the vertical,
+  /// turned by their yaw (a tilt shortens it by cos(tilt): ignored, rubble tilts little).
+  std::pair<Footprint<T>, T> footprint(std::size_t q) const noexcept {
     const Mat3<T> R = p_.orientation[q].toRotationMatrix();
-    const int k = vertical_axis(R), a = (k + 1) % 3, b = (k + 2) % 3;
+    int k = 0;
+    for (int c = 1; c < 3; ++c)
+      if (std::abs(R(2, c)) > std::abs(R(2, k))) k = c;
+    const int a = (k + 1) % 3, b = (k + 2) % 3;
     T ux = R(0, a), uy = R(1, a);
     const T len = std::hypot(ux, uy);
     if (len > T(0)) {
@@ -264,7 +255,7 @@ private:
       uy = T(0);
     }
     const Vec3<T>& h = field_.blocks[q].half;
-    return {p_.position[q][0], p_.position[q][1] - structure_y_, ux, uy, h[a], h[b]};
+    return {{p_.position[q][0], p_.position[q][1] - structure_y_, ux, uy, h[a], h[b]}, T(2) * h[k]};
   }
 
   /// The elastic stiffness of block q against the wall [N/m]: E* H, a block pressed over its
@@ -447,8 +438,8 @@ private:
       wall_force_[q].setZero();
       crush_step_[q] = T(0);
       if (opt_.structure && !eroded_[q]) {
-        const WallCrush<T> w = crush_footprint(footprint(q), field_.spec.structure_radius);
-        const T H = height_of(q);
+        const auto [plan, H] = footprint(q);
+        const WallCrush<T> w = crush_footprint(plan, field_.spec.structure_radius);
         T elastic = w.depth - crush_[q];
         if (w.through) elastic = T(0);
         bool crushing = false;
