@@ -25,19 +25,8 @@
 namespace icefrac::rubble {
 
 template <class T> struct Lighthouse {
-  T radius = T(lighthouse_diameter / 2); ///< R [m]
-
   /// Angle of a wall point from the upstream direction (-Y) [rad], positive toward -X.
   static T angle(const Vec3<T>& normal) noexcept { return std::atan2(-normal[0], -normal[1]); }
-
-  /// Panel (0-based, 0..8) holding a wall point of outward normal `normal`, or -1 when the point
-  /// lies outside the 162 degrees the panels cover.
-  static int panel(const Vec3<T>& normal) noexcept {
-    const T a = angle(normal) / deg(T(panel_angle_deg)); // in panel widths from panel n
-    const T shifted = a + T(panel_facing_drift - 1) + T(0.5);
-    if (!(shifted >= T(0) && shifted < T(panel_count))) return -1;
-    return int(std::floor(shifted));
-  }
 
   /// The panel's own outward unit normal (0-based index): the direction its load cell measures.
   static Vec3<T> panel_normal(int index) noexcept {

@@ -129,16 +129,24 @@ TEMPLATE_TEST_CASE("the 9 panels: panel 5 faces the drift, 18 degrees each, 162 
     const double a = a_deg * 3.14159265358979 / 180;
     return Vec3<T>(T(-std::sin(a)), T(-std::cos(a)), T(0));
   };
-  CHECK(H::panel(dir(0)) == 4);
-  CHECK(H::panel(dir(8.9)) == 4);
-  CHECK(H::panel(dir(9.1)) == 5);
-  CHECK(H::panel(dir(-9.1)) == 3);
-  CHECK(H::panel(dir(-80)) == 0);
-  CHECK(H::panel(dir(80)) == 8);
-  CHECK(H::panel(dir(82)) == -1);
-  CHECK(H::panel(dir(-82)) == -1);
-  CHECK(H::panel(dir(180)) == -1);
-  for (int i = 0; i < 9; ++i) CHECK(H::panel(H::panel_normal(i)) == i);
+  // the panel holding a wall point: the one that takes the whole of a point arc there
+  const auto panel = [](const Vec3<T>& normal) {
+    const T a = H::angle(normal);
+    int found = -1;
+    for (int i = 0; i < 9; ++i)
+      if (panel_share<T>(i, a, a) == T(1)) found = i;
+    return found;
+  };
+  CHECK(panel(dir(0)) == 4);
+  CHECK(panel(dir(8.9)) == 4);
+  CHECK(panel(dir(9.1)) == 5);
+  CHECK(panel(dir(-9.1)) == 3);
+  CHECK(panel(dir(-80)) == 0);
+  CHECK(panel(dir(80)) == 8);
+  CHECK(panel(dir(82)) == -1);
+  CHECK(panel(dir(-82)) == -1);
+  CHECK(panel(dir(180)) == -1);
+  for (int i = 0; i < 9; ++i) CHECK(panel(H::panel_normal(i)) == i);
   // panel 1 lies on the +X side, which is north-west of a drift from 45 degrees: its normal's
   // azimuth theta - 4 alpha_0 = -27 degrees (eq 3-4)
   CHECK(H::panel_normal(0)[0] > T(0.9));
