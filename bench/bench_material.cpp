@@ -40,6 +40,20 @@ template <class M, class T> void run_batch(benchmark::State& state, const M& mat
   }
   state.SetItemsProcessed(state.iterations() * int64_t(states.size()));
 }
+
+/// The elastic comparisons: every point's update(in, increment) -> state, from caller-owned
+/// states into caller-owned states, so the variants differ only in the update.
+template <class T, class Update> void run_on_states(benchmark::State& state, Update update) {
+  const auto b = bench::mc_batch<T>(bench::batch_size, true);
+  std::vector<MaterialState<T>> in(b.stress.size()), out(b.stress.size());
+  for (size_t i = 0; i < in.size(); ++i) in[i].stress = b.stress[i];
+  for (auto _ : state) {
+    for (size_t i = 0; i < out.size(); ++i) out[i] = update(in[i], b.increment[i]);
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * bench::batch_size);
+}
 } // namespace
 
 /// The elastic kernel called directly: sigma += D d eps.
@@ -60,18 +74,11 @@ BENCHMARK_TEMPLATE(BM_elastic_kernel_direct, double);
 /// The elastic kernel called directly on the same caller-owned states Material updates.
 template <class T> static void BM_elastic_kernel_direct_on_states(benchmark::State& state) {
   const auto el = ice_elastic<T>();
-  const auto b = bench::mc_batch<T>(bench::batch_size, true);
-  std::vector<MaterialState<T>> in(b.stress.size()), out(b.stress.size());
-  for (size_t i = 0; i < in.size(); ++i) in[i].stress = b.stress[i];
-  for (auto _ : state) {
-    for (size_t i = 0; i < out.size(); ++i) {
-      out[i] = in[i];
-      out[i].stress += el.stress_increment(b.increment[i]);
-    }
-    benchmark::DoNotOptimize(out.data());
-    benchmark::ClobberMemory();
-  }
-  state.SetItemsProcessed(state.iterations() * bench::batch_size);
+  run_on_states<T>(state, [&](const MaterialState<T>& in, const Sym6<T>& d_eps) {
+    MaterialState<T> out = in;
+    out.stress += el.stress_increment(d_eps);
+    return out;
+  });
 }
 BENCHMARK_TEMPLATE(BM_elastic_kernel_direct_on_states, float);
 BENCHMARK_TEMPLATE(BM_elastic_kernel_direct_on_states, double);
@@ -80,19 +87,11 @@ BENCHMARK_TEMPLATE(BM_elastic_kernel_direct_on_states, double);
 /// state back): what Material<Elastic> should cost.
 template <class T> static void BM_elastic_kernel_direct_guarded(benchmark::State& state) {
   const auto el = ice_elastic<T>();
-  const auto b = bench::mc_batch<T>(bench::batch_size, true);
-  std::vector<MaterialState<T>> in(b.stress.size()), out(b.stress.size());
-  for (size_t i = 0; i < in.size(); ++i) in[i].stress = b.stress[i];
-  for (auto _ : state) {
-    for (size_t i = 0; i < out.size(); ++i) {
-      out[i] = in[i];
-      out[i].stress += el.stress_increment(b.increment[i]);
-      if (!(out[i].stress.allFinite() && std::isfinite(dt_ice<T>))) out[i] = in[i];
-    }
-    benchmark::DoNotOptimize(out.data());
-    benchmark::ClobberMemory();
-  }
-  state.SetItemsProcessed(state.iterations() * bench::batch_size);
+  run_on_states<T>(state, [&](const MaterialState<T>& in, const Sym6<T>& d_eps) {
+    MaterialState<T> out = in;
+    out.stress += el.stress_increment(d_eps);
+    return out.stress.allFinite() && std::isfinite(dt_ice<T>) ? out : in;
+  });
 }
 BENCHMARK_TEMPLATE(BM_elastic_kernel_direct_guarded, float);
 BENCHMARK_TEMPLATE(BM_elastic_kernel_direct_guarded, double);
@@ -100,15 +99,7 @@ BENCHMARK_TEMPLATE(BM_elastic_kernel_direct_guarded, double);
 /// Material<Elastic>::update on the same work (state in, state out, NaN check included).
 template <class T> static void BM_material_elastic_only(benchmark::State& state) {
   const Material mat(ice_elastic<T>());
-  const auto b = bench::mc_batch<T>(bench::batch_size, true);
-  std::vector<MaterialState<T>> in(b.stress.size()), out(b.stress.size());
-  for (size_t i = 0; i < in.size(); ++i) in[i].stress = b.stress[i];
-  for (auto _ : state) {
-    for (size_t i = 0; i < out.size(); ++i) out[i] = mat.update(in[i], b.increment[i], dt_ice<T>).state;
-    benchmark::DoNotOptimize(out.data());
-    benchmark::ClobberMemory();
-  }
-  state.SetItemsProcessed(state.iterations() * bench::batch_size);
+  run_on_states<T>(state, [&](const MaterialState<T>& in, const Sym6<T>& d_eps) { return mat.update(in, d_eps, dt_ice<T>).state; });
 }
 BENCHMARK_TEMPLATE(BM_material_elastic_only, float);
 BENCHMARK_TEMPLATE(BM_material_elastic_only, double);
