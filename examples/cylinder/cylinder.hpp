@@ -8,6 +8,7 @@
 #include <icefrac/bond/cpm_ice.hpp>
 #include <icefrac/core/angle.hpp>
 
+#include <scene/budget.hpp>
 #include <scene/integrator.hpp>
 #include <scene/interactions.hpp>
 #include <scene/ordering.hpp>
@@ -87,8 +88,10 @@ struct Result {
   double wall_time = 0, setup_time = 0, ns_per_bond_step = 0;
   double cpu_ns_per_bond_step = 0; // process CPU time (all threads) per bond-step: on a loaded machine, the cost
   double mean_interactions = 0;
+  T final_strain = 0;
   bool interrupted = false;
   std::string stop_reason;
+  std::string failed; // non-empty: the state turned non-finite ("non-finite state at step N")
   std::vector<Sample> history;
 };
 
@@ -162,6 +165,11 @@ inline Result run(const Options& o, const Hooks& hooks = {}) {
   const auto law = CpmBond<T>::make(mat);
   const bool tension = o.mode == Mode::hyperboloid_tension;
   const T sense = tension ? T(1) : T(-1);
+  if (o.packing.empty()) { // refused before the packing is generated: about 2.5 kB a sphere with its bonds
+    const T solid = T(0.62) * shape_of(o).volume() / (T(4) / T(3) * std::numbers::pi_v<T> * std::pow(o.radius, 3));
+    check_memory(2500.0 * double(solid) + 300.0 * o.cell_spheres,
+                 "a specimen of about " + std::to_string(std::llround(double(solid))) + " spheres (--radius, --length, --diameter)");
+  }
 
   // numbered along a space-filling curve, so that a bond's two spheres are close in memory;
   // first[n] is the particle that was n-th in the packing (Yade's order, used for the ends)
@@ -232,6 +240,7 @@ inline Result run(const Options& o, const Hooks& hooks = {}) {
                         : (o.loading == Loading::plates ? std::numbers::pi * std::pow(shape.end_radius, 2) : shape.neck_area());
   res.dt = o.dt_safety * p_wave_time_step(p, mat.young);
   const T dt = res.dt;
+  check::require(std::isfinite(dt) && dt > 0, "time step", dt, "(0, inf) s (from --radius, --density, --young)");
   auto nw = Newton<T>::make(o.damping);
   nw.orientations = false; // spheres only: their orientation is never read
   const auto wall = WallContact<T>::make(mat.young, mat.poisson, mat.friction_angle); // non-cohesive CPM wall
@@ -357,8 +366,15 @@ inline Result run(const Options& o, const Hooks& hooks = {}) {
       res.peak_stress = stress;
       res.strain_at_peak = strain;
     }
-    T moved = 0;
-    for (std::size_t q = 0; q < p.size(); ++q) moved = std::max(moved, (p.position[q] - anchor[q]).squaredNorm());
+    T moved = 0; // a NaN displacement propagates (no std::max), so the finiteness check costs nothing
+    for (std::size_t q = 0; q < p.size(); ++q) {
+      const T d2 = (p.position[q] - anchor[q]).squaredNorm();
+      if (!(d2 <= moved)) moved = d2;
+    }
+    if (!std::isfinite(moved) || !std::isfinite(stress) || !std::isfinite(strain)) {
+      res.failed = "non-finite state at step " + std::to_string(step);
+      break;
+    }
     if (4 * moved > margin * margin) detect(); // two particles may have closed the margin
     res.contacts_max = std::max(res.contacts_max, links.size() - std::min(links.size(), res.bonds));
     if (step % sample_every == 0) sample(strain, stress);
@@ -373,8 +389,14 @@ inline Result run(const Options& o, const Hooks& hooks = {}) {
     if (hooks.stop_requested && hooks.stop_requested()) { res.interrupted = true; res.stop_reason = "interrupted"; break; }
   }
   res.steps = std::min(step, o.max_steps);
-  if (res.history.empty() || res.history.back().step != res.steps) sample(strain, stress);
-  snapshot();
+  if (!res.failed.empty()) {
+    res.steps = step - 1; // the files hold the steps up to the last finite one
+    res.stop_reason = res.failed;
+  } else {
+    res.final_strain = strain;
+    if (res.history.empty() || res.history.back().step != res.steps) sample(strain, stress);
+    snapshot();
+  }
   res.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   res.mean_interactions = res.steps > 0 ? interaction_steps / double(res.steps) : 0;
   res.ns_per_bond_step = interaction_steps > 0 ? res.wall_time * 1e9 / interaction_steps : 0;

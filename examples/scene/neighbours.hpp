@@ -4,6 +4,7 @@
 // only the 27 cells around a particle's own cell are searched. Output is sorted by (i, j) and
 // identical for any thread count. An optional periodic box uses minimum-image distances.
 #include "parallel.hpp"
+#include "stop.hpp"
 
 #include <icefrac/core/error.hpp>
 #include <icefrac/core/tensor.hpp>
@@ -12,6 +13,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace icefrac::scene {
@@ -55,6 +57,9 @@ public:
     const std::ptrdiff_t n = std::ptrdiff_t(x.size());
     pairs_.clear();
     if (n < 2) return pairs_;
+    // a cell index is a cast to int: a NaN or an overflowing span there is undefined behaviour
+    for (std::ptrdiff_t q = 0; q < n; ++q)
+      if (!x[std::size_t(q)].allFinite()) throw NonFiniteState("particle " + std::to_string(q) + " has a non-finite position");
     const T rmax = *std::max_element(r.begin(), r.end());
     const T reach = factor * 2 * rmax + margin; // the largest interaction distance
     Vec3<T> lo, extent;
@@ -69,6 +74,7 @@ public:
         hi = hi.cwiseMax(p);
       }
       extent = (hi - lo).cwiseMax(Vec3<T>::Constant(reach));
+      if (!extent.allFinite()) throw NonFiniteState("particle positions span more than the largest floating-point number");
     }
     for (int a = 0; a < 3; ++a) {
       // cap the grid so a sparse cloud does not allocate more cells than particles allow
@@ -112,7 +118,7 @@ public:
 private:
   std::int64_t cell_index(const Vec3<T>& p, const Vec3<T>& lo) const noexcept {
     std::array<int, 3> c{};
-    for (int a = 0; a < 3; ++a) c[a] = std::clamp(int(std::floor((p[a] - lo[a]) / width_[a])), 0, dims_[a] - 1);
+    for (int a = 0; a < 3; ++a) c[a] = int(std::clamp(std::floor((p[a] - lo[a]) / width_[a]), T(0), T(dims_[a] - 1))); // clamped before the cast
     return (std::int64_t(c[2]) * dims_[1] + c[1]) * dims_[0] + c[0];
   }
 

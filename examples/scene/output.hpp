@@ -1,14 +1,17 @@
 #pragma once
-// Run output: CSV time series (flushed row by row, so an interrupted run keeps its rows),
-// legacy VTK particle files for ParaView, a progress line on stderr, SIGINT as a request to
-// stop cleanly, and a stress-strain picture (gnuplot PNG when installed, else an SVG).
+// Run output: every file goes through OutputFile, whose writes are all checked (a full disk or
+// a vanished folder ends the run with WriteError, exit 1, naming the file); summaries are
+// written whole to a temporary file and renamed, so a reader never sees half a JSON. CSV time
+// series (flushed row by row, so an interrupted run keeps its rows), legacy VTK particle files
+// for ParaView, a progress line on stderr, and a stress-strain picture (gnuplot PNG when
+// installed, else an SVG). The signal flag lives in stop.hpp.
+#include "budget.hpp"
 #include "particles.hpp"
+#include "stop.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -23,24 +26,83 @@
 
 namespace icefrac::scene {
 
+/// A failed write: the file is named, the run ends with exit 1 (cli.hpp).
+class WriteError : public std::runtime_error {
+public:
+  explicit WriteError(const std::filesystem::path& file, const std::string& what = "cannot write")
+      : std::runtime_error(what + " " + file.string()) {}
+};
+
+/// An output file whose writes are checked: flush() and close() throw WriteError when any write
+/// so far failed (the stream's state sticks, so one check after a batch of writes sees them all).
+/// A file dropped without close() (an exception on the way) is closed unchecked.
+class OutputFile {
+public:
+  explicit OutputFile(std::filesystem::path file) : file_(std::move(file)), out_(file_) {
+    if (!out_) throw WriteError(file_, "cannot open");
+  }
+  std::ostream& stream() noexcept { return out_; }
+  const std::filesystem::path& path() const noexcept { return file_; }
+  void flush() {
+    out_.flush();
+    if (!out_) throw WriteError(file_);
+  }
+  void close() {
+    out_.close();
+    if (!out_) throw WriteError(file_);
+  }
+
+private:
+  std::filesystem::path file_;
+  std::ofstream out_;
+};
+
+/// Writes text to file whole or not at all: into file.tmp beside it, checked, then renamed over
+/// file (a rename within one folder is atomic). On failure the temporary is removed.
+inline void write_file_atomic(const std::filesystem::path& file, const std::string& text) {
+  std::filesystem::path tmp = file;
+  tmp += ".tmp";
+  try {
+    OutputFile out(tmp);
+    out.stream() << text;
+    out.close();
+  } catch (const WriteError&) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw WriteError(file);
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, file, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw WriteError(file, "cannot rename into");
+  }
+}
+
+/// A CSV time series, flushed and checked row by row, at most max_history_rows rows
+/// (budget.hpp): a driver's sampling keeps below it, a row beyond it is a WriteError.
 class CsvWriter {
 public:
   CsvWriter(const std::filesystem::path& file, const std::vector<std::string>& columns) : out_(file), columns_(columns.size()) {
-    if (!out_) throw std::runtime_error("cannot write " + file.string());
-    out_ << std::setprecision(9);
-    for (std::size_t c = 0; c < columns.size(); ++c) out_ << (c ? "," : "") << columns[c];
-    out_ << '\n';
-  }
-  void row(const std::vector<double>& values) {
-    for (std::size_t c = 0; c < values.size(); ++c) out_ << (c ? "," : "") << values[c];
-    out_ << '\n';
+    out_.stream() << std::setprecision(9);
+    for (std::size_t c = 0; c < columns.size(); ++c) out_.stream() << (c ? "," : "") << columns[c];
+    out_.stream() << '\n';
     out_.flush();
   }
+  void row(const std::vector<double>& values) {
+    if (++rows_ > max_history_rows) throw WriteError(out_.path(), "more than " + std::to_string(max_history_rows) + " rows for");
+    for (std::size_t c = 0; c < values.size(); ++c) out_.stream() << (c ? "," : "") << values[c];
+    out_.stream() << '\n';
+    out_.flush();
+  }
+  void close() { out_.close(); }
   std::size_t columns() const noexcept { return columns_; }
+  long rows() const noexcept { return rows_; }
 
 private:
-  std::ofstream out_;
+  OutputFile out_;
   std::size_t columns_;
+  long rows_ = 0;
 };
 
 /// A named per-particle field for VTK output.
@@ -53,8 +115,8 @@ struct Field {
 /// fields (damage, broken-bond count, fragment id, ...). Opens in ParaView (Point Gaussian).
 template <class T>
 void write_vtk(const std::filesystem::path& file, const Particles<T>& p, const std::vector<Field>& fields = {}) {
-  std::ofstream out(file);
-  if (!out) throw std::runtime_error("cannot write " + file.string());
+  OutputFile checked(file);
+  std::ostream& out = checked.stream();
   const std::size_t n = p.size();
   out << std::setprecision(9);
   out << "# vtk DataFile Version 3.0\nicefrac particles\nASCII\nDATASET POLYDATA\n";
@@ -71,6 +133,7 @@ void write_vtk(const std::filesystem::path& file, const Particles<T>& p, const s
     out << "SCALARS " << f.name << " double 1\nLOOKUP_TABLE default\n";
     for (double v : f.values) out << v << '\n';
   }
+  checked.close();
 }
 
 /// "label  42%  step 4200  3.1 s  eta 4.3 s  extra" on stderr, at most 4 lines a second. The
@@ -115,22 +178,6 @@ private:
   double first_fraction_ = -1, first_seconds_ = 0;
 };
 
-namespace detail {
-inline std::atomic<bool>& interrupt_flag() {
-  static std::atomic<bool> flag{false};
-  return flag;
-}
-inline void on_sigint(int) { interrupt_flag().store(true); }
-} // namespace detail
-
-/// After this, SIGINT (Ctrl-C) no longer kills the program: interrupted() turns true and the
-/// driver's loop stops, closes its files and writes its summary.
-inline void catch_interrupt() {
-  std::signal(SIGINT, detail::on_sigint);
-  std::signal(SIGTERM, detail::on_sigint);
-}
-inline bool interrupted() { return detail::interrupt_flag().load(); }
-
 /// Is `program` on the PATH?
 inline bool have_program(const std::string& program) {
   const std::string cmd = "command -v " + program + " >/dev/null 2>&1";
@@ -152,8 +199,8 @@ struct Series {
 inline void write_svg_plot(const std::filesystem::path& file, const std::vector<std::vector<double>>& xs,
                            const std::vector<std::vector<double>>& ys, const std::vector<Series>& series,
                            const std::string& title, const std::string& xlabel, const std::string& ylabel) {
-  std::ofstream out(file);
-  if (!out) throw std::runtime_error("cannot write " + file.string());
+  OutputFile checked(file);
+  std::ostream& out = checked.stream();
   const double W = 640, H = 440, L = 80, R = 20, Tp = 40, B = 60;
   double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
   for (std::size_t c = 0; c < xs.size(); ++c)
@@ -197,6 +244,7 @@ inline void write_svg_plot(const std::filesystem::path& file, const std::vector<
           << colour << "'>" << series[c].title << "</text>\n";
   }
   out << "</svg>\n";
+  checked.close();
 }
 
 /// Plots the curves on one set of axes: a PNG through gnuplot when it is installed, an SVG
@@ -207,7 +255,8 @@ inline std::filesystem::path plot_csv(const std::vector<Series>& series, const s
     const std::filesystem::path png = stem.string() + ".png";
     const std::filesystem::path script = stem.string() + ".gp";
     {
-      std::ofstream gp(script);
+      OutputFile checked(script);
+      std::ostream& gp = checked.stream();
       gp << "set terminal pngcairo noenhanced size 800,560\nset output '" << png.string() << "'\nset datafile separator ','\n"
          << "set title '" << title << "'\nset xlabel '" << xlabel << "'\nset ylabel '" << ylabel << "'\nset grid\n"
          << "set key top right\nplot ";
@@ -218,6 +267,7 @@ inline std::filesystem::path plot_csv(const std::vector<Series>& series, const s
            << (s.title.empty() ? std::string(" notitle") : " title '" + s.title + "'");
       }
       gp << '\n';
+      checked.close();
     }
     const std::string cmd = "gnuplot '" + script.string() + "' 2>/dev/null";
     if (std::system(cmd.c_str()) == 0 && std::filesystem::exists(png)) return png;

@@ -119,6 +119,7 @@ std::vector<Sphere<T>> random_dense_packing(const PeriodicBox<T>& box, T radius,
   std::vector<Pair> pairs;
   bool fresh = false;
   for (; steps < 400; ++steps) {
+    throw_if_interrupted("packing generation"); // minutes for a large specimen: Ctrl-C must not wait
     for (std::size_t p = 0; p < n; ++p) r[p] = scale * target[p];
     for (int it = 0; it < 200; ++it, ++iterations) {
       if (!fresh) {
@@ -255,6 +256,8 @@ template <class T> void write_packing(const std::string& file, const std::vector
   if (!out) throw std::runtime_error("cannot write " + file);
   out << "#format x_y_z_r\n" << std::setprecision(17);
   for (const auto& s : spheres) out << s.centre[0] << ' ' << s.centre[1] << ' ' << s.centre[2] << ' ' << s.radius << '\n';
+  out.close();
+  if (!out) throw std::runtime_error("cannot write " + file);
 }
 
 /// Moves a packing into the shape frame: its longest extent (or `axis` 0/1/2) becomes z, the
