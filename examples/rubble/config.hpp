@@ -3,6 +3,8 @@
 // leaves unset, and the check of the --event / --sim pair.
 #include "scene_data.hpp"
 
+#include <scene/budget.hpp>
+#include <scene/cli.hpp>
 #include <scene/input_error.hpp>
 
 #include <CLI/CLI.hpp>
@@ -72,23 +74,24 @@ inline void add_options(CLI::App& app, Config& c) {
                  "default (200 mm blocks in a fine zone 1.5 m wider than the structure on each side, 4 s, mass "
                  "scaling 4) or paper (200 mm blocks in a 22.5 m wide fine zone, 60 s, no mass scaling)")
       ->check(CLI::IsMember({"default", "paper"}));
-  app.add_option("--duration", c.duration, "simulated time [s]")->check(CLI::Range(1e-6, 1e6));
-  app.add_option("--block", c.block, "plan size of the fine blocks [m]")->check(CLI::Range(1e-6, 1e6));
+  app.add_option("--duration", c.duration, "simulated time [s] (at most 3600: 50 Hz history rows stay below 200000)")->check(scene::in_range(1e-3, 3600));
+  app.add_option("--block", c.block, "plan size of the fine blocks [m]")->check(scene::in_range(0.01, 50));
   app.add_option("--layers", c.layers, "fine blocks over the thickness")->check(CLI::Range(1, 64));
   app.add_option("--coarsening", c.coarsening, "coarse blocks are this many fine blocks wide")->check(CLI::Range(1, 16));
-  app.add_option("--fine-half-width", c.fine_half_width, "fine zone |x| <= this [m]")->check(CLI::Range(0.0, 1e6));
-  app.add_option("--fine-depth", c.fine_depth, "fine zone depth behind the front [m]")->check(CLI::Range(0.0, 1e6));
-  app.add_option("--width", c.width, "field width across the drift [m] (5D)")->check(CLI::Range(1e-6, 1e6));
-  app.add_option("--length", c.length, "field length along the drift [m] (6D)")->check(CLI::Range(1e-6, 1e6));
-  app.add_option("--mass-scaling", c.mass_scaling, "inertial / physical mass (>= 1)")->check(CLI::Range(1.0, 1e6));
-  app.add_option("--dt-safety", c.dt_safety, "fraction of the stable time step")->check(CLI::Range(1e-3, 0.99));
-  app.add_option("--scatter", c.scatter, "bond strengths scaled by U[1-s, 1+s]")->check(CLI::Range(0.0, 0.99));
+  app.add_option("--fine-half-width", c.fine_half_width, "fine zone |x| <= this [m]")->check(scene::in_range(0, 1e4));
+  app.add_option("--fine-depth", c.fine_depth, "fine zone depth behind the front [m]")->check(scene::in_range(0, 1e4));
+  app.add_option("--width", c.width, "field width across the drift [m] (5D)")->check(scene::in_range(0.1, 1e4));
+  app.add_option("--length", c.length, "field length along the drift [m] (6D)")->check(scene::in_range(0.1, 1e4));
+  app.add_option("--mass-scaling", c.mass_scaling, "inertial / physical mass (>= 1)")->check(scene::in_range(1, 1e6));
+  app.add_option("--dt-safety", c.dt_safety, "fraction of the stable time step")->check(scene::in_range(1e-3, 0.99));
+  app.add_option("--scatter", c.scatter, "bond strengths scaled by U[1-s, 1+s]")->check(scene::in_range(0, 0.99));
   app.add_option("--seed", c.seed, "random seed of the scatter");
   app.add_option("--intfail", c.intfail, "failed points (of 4) that delete a bond")->check(CLI::Range(1, 4));
   app.add_flag("--no-structure", c.no_structure, "remove the lighthouse (the field drifts freely)");
-  app.add_option("--threads", c.threads, "OpenMP threads (0: the default)")->check(CLI::Range(0.0, 1e6));
+  app.add_option("--threads", c.threads, "OpenMP threads (0: the default)")->check(CLI::Range(0, 1024));
   app.add_option("--out", c.out, "run folder");
-  app.add_option("--vtk-interval", c.vtk_interval, "simulated seconds between VTK snapshots (0: none)");
+  app.add_option("--vtk-interval", c.vtk_interval, "simulated seconds between VTK snapshots (0: none; at least --duration / 1000: at most 1000 files a run)")
+      ->check(scene::in_range(0, 3600));
   app.add_flag("--quiet", c.quiet, "no progress line");
 }
 
@@ -100,6 +103,14 @@ inline void check_simulation(Config& c) {
     throw scene::InputError("--sim " + c.sim + " belongs to event " + std::to_string(sim->event) + ", not to --event " +
                             std::to_string(c.event));
   c.sim = std::string(sim->name);
+}
+
+/// InputError when --vtk-interval would write more than scene::max_vtk_files files.
+inline void check_output_rate(const Config& c) {
+  if (c.vtk_interval > 0 && c.duration / c.vtk_interval > double(scene::max_vtk_files - 1))
+    throw scene::InputError("--vtk-interval " + std::to_string(c.vtk_interval) + " would write more than " +
+                            std::to_string(scene::max_vtk_files) + " VTK files: use 0 or at least --duration / " +
+                            std::to_string(scene::max_vtk_files - 1));
 }
 
 } // namespace icefrac::rubble

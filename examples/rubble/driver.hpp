@@ -9,11 +9,13 @@
 #include <scene/cli.hpp>
 
 #include <iostream>
+#include <stdexcept>
 
 namespace icefrac::rubble {
 
-/// The program: exit 0 on success, 2 on a bad option (one line naming it), 1 on a failed run,
-/// 130 when interrupted (scene/cli.hpp).
+/// The program: exit 0 on success, 2 on a bad option (one line naming it), 1 on a failed run
+/// (a failed write, a non-finite state: summary.json says at which step), 130 / 143 when
+/// interrupted by SIGINT / SIGTERM (scene/cli.hpp).
 inline int run_cli(int argc, const char* const* argv) {
   Config c;
   CLI::App app{"icefrac-rubble: an ice rubble field drifting into the Norstromsgrund lighthouse (seed 001)"};
@@ -21,14 +23,16 @@ inline int run_cli(int argc, const char* const* argv) {
   return scene::run_cli(app, argc, argv, [&] {
     apply_preset(c);
     check_simulation(c);
+    check_output_rate(c);
     const Outcome o = run<double>(c, true);
     write_summary<double>(c, o);
+    if (!o.failed.empty()) throw std::runtime_error(o.failed + "; " + c.out + " holds the samples before it");
     write_pictures(c, o);
     std::cout << "icefrac-rubble: event " << event(c.event).id << ", sim " << c.sim << ", " << o.blocks << " blocks ("
               << o.fine_blocks << " fine), " << o.bonds << " bonds (" << o.bonds_left << " left), " << o.simulated
               << " s simulated in " << o.wall << " s, run folder " << c.out << "\n\n"
               << comparison_table(c, o);
-    return scene::interrupted() ? scene::exit_interrupted : scene::exit_done;
+    return o.interrupted ? scene::interrupt_exit_code() : scene::exit_done;
   });
 }
 

@@ -42,6 +42,11 @@ template <class T> void write_summary(const Config& c, const Outcome& o) {
   j["dt_s"] = o.dt;
   j["steps"] = o.steps;
   j["simulated_time_s"] = o.simulated;
+  j["interrupted"] = o.interrupted;
+  if (!o.failed.empty()) j["failed"] = o.failed;
+  j["requested"] = {{"simulated_time_s", c.duration}, {"steps", o.total_steps}};
+  j["reached"] = {{"simulated_time_s", o.simulated}, {"steps", o.steps}};
+  j["vtk_files"] = o.vtk_files;
   j["peak_force_mn"] = o.total.peak;
   j["mean_force_mn"] = o.total.mean;
   j["std_force_mn"] = o.total.stdev;
@@ -75,7 +80,7 @@ template <class T> void write_summary(const Config& c, const Outcome& o) {
   j["crushing_dissipation_j"] = o.crushed;
   j["threads"] = scene::threads();
   j["wall_time_s"] = o.wall;
-  std::ofstream(dir / "summary.json") << j.dump(2) << '\n';
+  scene::write_file_atomic(dir / "summary.json", j.dump(2) + '\n');
 }
 
 /// total_force.png / .svg (P_t over time), panels.csv and panels.png / .svg (line loads).
@@ -85,12 +90,14 @@ inline void write_pictures(const Config& c, const Outcome& o) {
   scene::plot_csv(dir / "history.csv", 1, panel_count + 4, dir / "total_force",
                   "P_t, event " + std::to_string(c.event) + ", sim " + c.sim, "time [s]", "P_t [MN]", 1, 1e-6);
   {
-    std::ofstream pc(dir / "panels.csv");
+    scene::OutputFile file(dir / "panels.csv");
+    std::ostream& pc = file.stream();
     pc << "panel,icefrac_mean,icefrac_max,icefrac_std,measured_mean,measured_max,measured_std\n";
     for (int i = 0; i < panel_count; ++i)
       pc << i + 1 << ',' << o.line_load[std::size_t(i)].mean << ',' << o.line_load[std::size_t(i)].peak << ','
          << o.line_load[std::size_t(i)].stdev << ',' << mp.mean[std::size_t(i)] << ',' << mp.max[std::size_t(i)] << ','
          << mp.std[std::size_t(i)] << '\n';
+    file.close();
   }
   const auto pc = dir / "panels.csv";
   scene::plot_csv({{pc, 1, 2, "icefrac mean", 1, 1, true}, {pc, 1, 5, "measured mean", 1, 1, true},

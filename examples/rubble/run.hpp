@@ -39,11 +39,24 @@ struct Outcome {
   double dt = 0, simulated = 0, wall = 0, dissipated = 0;
   double mean_drift_speed = 0; ///< of the free blocks at the end [m/s]
   double crushed = 0; ///< crushing dissipation, bonds and structure [J]
-  long steps = 0;
+  long steps = 0, total_steps = 0; ///< reached and requested
+  long vtk_files = 0;
+  bool interrupted = false;
+  std::string failed; ///< non-empty: the state turned non-finite ("non-finite state at step N")
 };
+
+/// Refuses a field that would not fit in memory (InputError): fine blocks over the fine zone,
+/// coarse ones over the whole field, about 4 kB a block with its bonds and contacts.
+inline void check_field_memory(const Config& c) {
+  const double fine = std::min(2 * c.fine_half_width, c.width) * std::min(c.fine_depth, c.length) / (c.block * c.block) * c.layers;
+  const double coarse = c.width * c.length / std::pow(c.block * c.coarsening, 2);
+  scene::check_memory(4000 * (fine + coarse), "a field of about " + std::to_string(std::llround(fine + coarse)) +
+                                                  " blocks (--block, --width, --length, --fine-half-width, --fine-depth)");
+}
 
 /// The scene the options describe (throws ParameterError on a bad one).
 template <class T> Rubble<T> make_scene(const Config& c) {
+  check_field_memory(c);
   const Event& ev = event(c.event);
   FieldSpec<T> spec;
   spec.width = T(c.width);
@@ -159,26 +172,29 @@ template <class T> void close_outcome(const Rubble<T>& rubble, Outcome& o) {
 template <class T> Outcome run(const Config& c, bool write) {
   const auto wall_start = std::chrono::steady_clock::now();
   if (c.threads > 0) scene::set_threads(c.threads);
+  if (write) scene::catch_interrupt(); // the field build too honours Ctrl-C (at its first step)
   Rubble<T> rubble = make_scene<T>(c);
   Outcome o;
   o.blocks = rubble.particles().size();
   for (const auto& b : rubble.field().blocks) o.fine_blocks += b.fine ? 1 : 0;
   o.bonds = rubble.initial_bonds();
   o.dt = double(rubble.dt());
+  check::require(std::isfinite(o.dt) && o.dt > 0, "time step", o.dt, "(0, inf) s (from --block, --mass-scaling, --dt-safety)");
   const long total_steps = long(std::ceil(c.duration / o.dt));
+  o.total_steps = total_steps;
 
   const std::filesystem::path dir(c.out);
   std::unique_ptr<scene::CsvWriter> csv;
   if (write) {
     std::filesystem::create_directories(dir / "vtk");
     csv = open_history(dir);
-    scene::catch_interrupt();
   }
   const double vtk_every = c.vtk_interval < 0 ? c.duration / 10 : c.vtk_interval;
   double next_vtk = 0;
   int vtk_count = 0;
   const auto snapshot = [&]() {
-    if (!write || vtk_every <= 0) return;
+    if (!write || vtk_every <= 0 || o.vtk_files >= scene::max_vtk_files) return; // config.hpp bounds the count
+    ++o.vtk_files;
     char name[32];
     std::snprintf(name, sizeof name, "rubble_%04d.vtk", vtk_count++);
     write_snapshot(dir / "vtk" / name, rubble);
@@ -190,16 +206,34 @@ template <class T> Outcome run(const Config& c, bool write) {
       snapshot();
       next_vtk += vtk_every;
     }
-    rubble.step();
-    if (sampler.add(rubble.panel_forces(), double(rubble.time()), n + 1 == total_steps, o) && csv) csv->row(history_row(o));
+    try {
+      rubble.step();
+    } catch (const scene::NonFiniteState&) { // the contact grid saw it before the sampler did
+      o.failed = "non-finite state at step " + std::to_string(n + 1);
+      break;
+    }
+    if (sampler.add(rubble.panel_forces(), double(rubble.time()), n + 1 == total_steps, o)) {
+      // once a window (50 Hz): positions and the resultant finite, else stop before writing it
+      bool finite = std::isfinite(o.pt.back());
+      for (const auto& x : rubble.particles().position) finite = finite && x.allFinite();
+      if (!finite) {
+        o.failed = "non-finite state at step " + std::to_string(n + 1);
+        break;
+      }
+      if (csv) csv->row(history_row(o));
+    }
     if (n % 200 == 0)
       progress.update(double(rubble.time()) / c.duration, n,
                       "Pt " + std::to_string(o.pt.empty() ? 0.0 : o.pt.back() * 1e-6).substr(0, 5) + " MN  bonds " +
                           std::to_string(rubble.bonds()));
-    if (write && scene::interrupted()) break;
+    if (write && scene::interrupt_requested()) {
+      o.interrupted = true;
+      break;
+    }
   }
   progress.finish();
-  snapshot();
+  if (csv) csv->close();
+  if (o.failed.empty()) snapshot();
   close_outcome(rubble, o);
   o.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return o;
