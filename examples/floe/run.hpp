@@ -26,7 +26,9 @@ struct RunResult {
   double peak_contact_stress_pa = 0, energy_initial_j = 0, energy_balance_error = 0, energy_balance_error_max = 0;
   double kinetic_final_j = 0, elastic_final_j = 0, plastic_j = 0, fracture_j = 0, friction_j = 0, damping_j = 0;
   double first_cut_s = -1, first_plastic_s = -1, wall_time_s = 0, final_speed = 0;
+  double duration_s = 0, simulated_s = 0; ///< requested and reached
   bool fragmentation = true, interrupted = false;
+  std::string failed; ///< non-empty: the state turned non-finite ("non-finite state at step N")
   std::vector<double> time, force;
 };
 
@@ -44,8 +46,8 @@ inline double mean_force(const std::vector<double>& t, const std::vector<double>
 
 /// Elements as VTK polygons with their stress, fragment id, mode and generation.
 template <class T> void write_vtk(const std::filesystem::path& file, const Floe<T>& floe) {
-  std::ofstream out(file);
-  if (!out) throw std::runtime_error("cannot write " + file.string());
+  scene::OutputFile checked(file);
+  std::ostream& out = checked.stream();
   const std::size_t n = floe.size();
   std::vector<Polygon<T>> shapes(n);
   std::size_t points = 0;
@@ -82,6 +84,7 @@ template <class T> void write_vtk(const std::filesystem::path& file, const Floe<
   for (const auto& e : floe.elements()) out << e.state.equivalent_plastic_strain << '\n';
   out << "VECTORS velocity double\n";
   for (const auto& e : floe.elements()) out << e.v[0] << ' ' << e.v[1] << " 0\n";
+  checked.close();
 }
 
 /// Runs a scene to its duration. With an empty dir nothing is written.
@@ -115,9 +118,16 @@ RunResult run(const Params<T>& p, const std::filesystem::path& dir, const std::s
   };
   snapshot();
   int fragments = 1;
-  while (floe.time() < p.duration && !scene::interrupted()) {
-    floe.step();
+  const auto stop_failed = [&] { r.failed = "non-finite state at step " + std::to_string(floe.steps()); };
+  while (floe.time() < p.duration && !scene::interrupt_requested()) {
+    try {
+      floe.step();
+    } catch (const scene::NonFiniteState&) { // the contact grid saw it first
+      stop_failed();
+      break;
+    }
     const double F = double(floe.structure_force());
+    if (!std::isfinite(F)) { stop_failed(); break; }
     if (F > r.peak_force_n) {
       r.peak_force_n = F;
       r.time_of_peak_s = double(floe.time());
@@ -125,6 +135,9 @@ RunResult run(const Params<T>& p, const std::filesystem::path& dir, const std::s
     if (F > 0) r.last_contact_s = double(floe.time());
     r.energy_balance_error_max = std::max(r.energy_balance_error_max, double(floe.energy_error()));
     if (floe.steps() % every == 0) {
+      bool finite = true; // once a history row: every element's position and velocity
+      for (const auto& el : floe.elements()) finite = finite && el.x.allFinite() && el.v.allFinite();
+      if (!finite) { stop_failed(); break; }
       const auto& e = floe.energies();
       fragments = floe.fragments();
       const double width = double(floe.contact_width());
@@ -141,7 +154,10 @@ RunResult run(const Params<T>& p, const std::filesystem::path& dir, const std::s
     if (double(floe.time()) >= next_snap) snapshot();
   }
   bar.finish();
-  r.interrupted = scene::interrupted();
+  if (csv) csv->close();
+  r.interrupted = r.failed.empty() && scene::interrupt_requested();
+  r.duration_s = double(p.duration);
+  r.simulated_s = double(floe.time());
   const auto& e = floe.energies();
   r.steps = floe.steps();
   r.dt_s = double(floe.dt());
@@ -190,6 +206,9 @@ inline nlohmann::json summary_json(const RunResult& r) {
   j["final_mean_speed_m_s"] = r.final_speed;
   j["material_update_failures"] = r.material_failures;
   j["interrupted"] = r.interrupted;
+  if (!r.failed.empty()) j["failed"] = r.failed;
+  j["requested"] = {{"simulated_time_s", r.duration_s}};
+  j["reached"] = {{"simulated_time_s", r.simulated_s}, {"steps", r.steps}};
   j["wall_time_s"] = r.wall_time_s;
   return j;
 }
