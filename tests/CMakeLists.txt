@@ -31,6 +31,11 @@ endforeach()
 # Fuzz harnesses replay their corpus in the normal suite (tests/fuzz/CMakeLists.txt).
 add_subdirectory(fuzz)
 
+# The drivers against bad options, signals and a full disk (only where the examples are built).
+if(ICEFRAC_BUILD_EXAMPLES)
+  add_subdirectory(drivers)
+endif()
+
 # The package works for a consumer both ways: installed + find_package, and add_subdirectory.
 foreach(mode install subdirectory)
   add_test(NAME "package: consumer via ${mode}"

@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
     o.loading = loading.empty() ? (hyper ? Loading::ends : Loading::plates) : (loading == "ends" ? Loading::ends : Loading::plates);
     o = with_mode_defaults(o);
 
-    fs::create_directories(fs::path(out) / "vtk");
+    scene::make_run_folder(out, true);
     for (const auto& f : fs::directory_iterator(fs::path(out) / "vtk"))
       if (f.path().extension() == ".vtk") fs::remove(f.path());
     if (!export_packing.empty()) scene::write_packing(export_packing, specimen(o));

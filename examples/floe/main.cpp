@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
     const double elements = std::numbers::pi * p.radius * p.radius / (p.element_size * p.element_size);
     scene::check_memory(2000 * elements, "a floe of about " + std::to_string(std::llround(elements)) + " elements (--radius, --element-size)");
     const std::filesystem::path dir(out);
-    std::filesystem::create_directories(dir);
+    scene::make_run_folder(dir, false);
     const floe::RunResult main_run = floe::run<T>(p, dir, "history.csv", snapshots, !quiet, "floe");
     nlohmann::json j = floe::summary_json(main_run);
     if (!main_run.failed.empty()) {

@@ -102,7 +102,7 @@ RunResult run(const Params<T>& p, const std::filesystem::path& dir, const std::s
     csv = std::make_unique<scene::CsvWriter>(dir / history, std::vector<std::string>{
         "time_s", "force_n", "contact_stress_pa", "contact_width_m", "fragments", "cuts", "kinetic_j", "elastic_j",
         "dissipated_j", "plastic_j", "fracture_j", "friction_j", "damping_j", "energy_balance_error"});
-    if (snapshots > 0) std::filesystem::create_directories(dir / "vtk");
+    if (snapshots > 0) scene::make_run_folder(dir, true);
   }
   const long estimate = long(p.duration / floe.dt()) + 1;
   const long every = std::max(1L, estimate / 3000); // about 3000 history rows

@@ -186,7 +186,7 @@ template <class T> Outcome run(const Config& c, bool write) {
   const std::filesystem::path dir(c.out);
   std::unique_ptr<scene::CsvWriter> csv;
   if (write) {
-    std::filesystem::create_directories(dir / "vtk");
+    scene::make_run_folder(dir, true);
     csv = open_history(dir);
   }
   const double vtk_every = c.vtk_interval < 0 ? c.duration / 10 : c.vtk_interval;

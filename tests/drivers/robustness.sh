@@ -1,0 +1,129 @@
+#!/usr/bin/env bash
+# A driver as a hostile user meets it (issue 18). Usage:
+#   robustness.sh options   <driver> <work dir> <cmake> <json_field.cmake>
+#   robustness.sh interrupt <driver> <work dir> <cmake> <json_field.cmake>
+#   robustness.sh full-disk "<cylinder>;<rubble>;<floe>" <work dir> <cmake> <json_field.cmake>
+# options: each bad option of the driver's table exits in [1, 127] with ONE line on stderr that
+#   names the option. interrupt: SIGINT once the run steps -> 130, SIGTERM as soon as the run
+#   folder exists (the cylinder is then generating its packing) -> 143; both leave a valid
+#   summary.json with "interrupted": true and less reached than requested. full-disk: each
+#   driver on a 64 KiB tmpfs exits non-zero naming a file there (root and mount only, else 77).
+set -u
+kind=$1 driver=$2 work=$3 cmake=$4 json=$5
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+field() { "$cmake" -DFILE="$1" -DKEY="$2" -P "$json" 2>&1; }
+
+# the smallest scenes that still step (setup well under a second), per driver
+tiny() {
+  case $(basename "$1") in
+    icefrac-cylinder) echo "--radius 5e-3 --cell-spheres 50 --quiet" ;;
+    icefrac-rubble) echo "--width 10 --length 10 --fine-half-width 1 --fine-depth 1 --quiet" ;;
+    icefrac-floe) echo "--radius 2 --no-compare --quiet" ;;
+  esac
+}
+# runs that last far longer than the test waits: the signal always lands mid-run
+long_run() {
+  case $(basename "$1") in
+    icefrac-cylinder) echo "--strain-rate 0.01" ;;
+    icefrac-rubble) echo "--duration 100" ;;
+    icefrac-floe) echo "--duration 100" ;;
+  esac
+}
+
+rm -rf "$work" && mkdir -p "$work" || exit 1
+cd "$work" || exit 1
+
+if [ "$kind" = options ]; then
+  touch a_file
+  # "name-expected-on-stderr option value ...": non-numeric, NaN, inf, negative, zero,
+  # enormous, denormal, absurd thread counts and output rates, unknown flag, bad --out
+  case $(basename "$driver") in
+    icefrac-cylinder) table=(
+      "--radius --radius abc" "--radius --radius nan" "--young --young inf" "--young --young -1"
+      "--young --young 0" "--young --young 1e308" "--young --young 4e-320" "--density --density 1e-300"
+      "--strain-rate --strain-rate 0" "--max-strain --max-strain 1e308" "--threads --threads 1000000"
+      "--vtk-every --vtk-every -5" "--spread --spread nan" "--max-steps --max-steps 0"
+      "--colour --colour red" "--out --out a_file" "--packing --packing no_such_file"
+      "--radius --radius 1e-5") ;; # the last: more memory than the machine has
+    icefrac-rubble) table=(
+      "--duration --duration abc" "--duration --duration nan" "--duration --duration inf"
+      "--duration --duration -1" "--duration --duration 0" "--duration --duration 1e308"
+      "--block --block 1e-300" "--mass-scaling --mass-scaling 0" "--threads --threads 2000000"
+      "--vtk-interval --vtk-interval 1e-6" "--vtk-interval --vtk-interval nan" "--event --event 3"
+      "--sim --sim 9-9" "--colour --colour red" "--out --out a_file"
+      "--block --block 0.01 --width 1e4 --length 1e4 --fine-half-width 1e4 --fine-depth 1e4") ;;
+    icefrac-floe) table=(
+      "--young --young abc" "--young --young nan" "--young --young inf" "--young --young -1"
+      "--young --young 0" "--young --young 1e308" "--young --young 4e-320" "--density --density 0"
+      "--speed --speed 1e308" "--poisson --poisson nan" "--threads --threads 5000000"
+      "--snapshots --snapshots 1000000" "--duration --duration -1" "--colour --colour red"
+      "--out --out a_file" "--radius --element-size 0.01 --radius 1000") ;;
+    *) echo "no table for $driver"; exit 1 ;;
+  esac
+  for row in "${table[@]}"; do
+    read -r name args <<< "$row"
+    [[ "$args" == *--out* ]] || args="$args --out run"
+    # shellcheck disable=SC2086 # the row's words are the arguments
+    "$driver" $args > stdout.txt 2> stderr.txt < /dev/null
+    rc=$?
+    lines=$(wc -l < stderr.txt)
+    if [ "$rc" -lt 1 ] || [ "$rc" -gt 127 ]; then fail "$args: exit $rc, expected 1..127"; continue; fi
+    [ "$lines" -eq 1 ] || fail "$args: $lines lines on stderr, expected one: $(head -c 300 stderr.txt)"
+    grep -q -e "$name" stderr.txt || fail "$args: stderr does not name $name: $(head -c 300 stderr.txt)"
+  done
+  echo "${#table[@]} bad options of $(basename "$driver"), $failures failures"
+  exit $((failures > 0))
+fi
+
+if [ "$kind" = interrupt ]; then
+  # shellcheck disable=SC2046
+  for signal in INT TERM; do
+    out=run_$signal
+    "$driver" $(tiny "$driver") $(long_run "$driver") --out $out > /dev/null 2> stderr_$signal.txt < /dev/null &
+    pid=$!
+    # the run folder exists once the handler is in place; SIGINT waits for the first history row
+    for _ in $(seq 600); do
+      if [ $signal = TERM ] && [ -d $out ]; then break; fi
+      if [ $signal = INT ] && [ -f $out/history.csv ] && [ "$(wc -l < $out/history.csv)" -ge 2 ]; then break; fi
+      sleep 0.05
+    done
+    kill -$signal $pid
+    wait $pid
+    rc=$?
+    expected=$([ $signal = INT ] && echo 130 || echo 143)
+    [ $rc -eq $expected ] || fail "SIG$signal: exit $rc, expected $expected ($(head -c 300 stderr_$signal.txt))"
+    summary=$out/summary.json
+    if [ ! -f $summary ]; then fail "SIG$signal: no $summary"; continue; fi
+    [ "$(field $summary interrupted)" = ON ] || fail "SIG$signal: summary not marked interrupted: $(field $summary interrupted)"
+    field $summary requested > /dev/null || fail "SIG$signal: summary has no 'requested'"
+    field $summary reached > /dev/null || fail "SIG$signal: summary has no 'reached'"
+    [ ! -e $summary.tmp ] || fail "SIG$signal: the temporary summary is left behind"
+    echo "SIG$signal: exit $rc, reached $(field $summary reached | tr -d ' \n')"
+  done
+  exit $((failures > 0))
+fi
+
+if [ "$kind" = full-disk ]; then
+  if [ "$(id -u)" != 0 ]; then echo "skipped: a tmpfs mount needs root"; exit 77; fi
+  mkdir -p full
+  if ! mount -t tmpfs -o size=64k tmpfs full 2> mount.txt; then echo "skipped: mount failed: $(cat mount.txt)"; exit 77; fi
+  trap 'umount "$work/full"' EXIT
+  IFS=';' read -r -a drivers <<< "$driver"
+  for d in "${drivers[@]}"; do
+    rm -rf full/*
+    # shellcheck disable=SC2046
+    "$d" $(tiny "$d") --out full/run > /dev/null 2> stderr.txt < /dev/null
+    rc=$?
+    name=$(basename "$d")
+    [ $rc -ne 0 ] || fail "$name: exit 0 on a full filesystem"
+    [ $rc -le 127 ] || fail "$name: exit $rc"
+    [ "$(wc -l < stderr.txt)" -eq 1 ] || fail "$name: expected one line on stderr: $(head -c 300 stderr.txt)"
+    grep -q "full/run" stderr.txt || fail "$name: stderr names no file of the run folder: $(head -c 300 stderr.txt)"
+    [ ! -s full/run/summary.json ] || field full/run/summary.json steps > /dev/null || fail "$name: a half summary.json"
+    echo "$name: exit $rc: $(cat stderr.txt)"
+  done
+  exit $((failures > 0))
+fi
+echo "unknown kind $kind"
+exit 1
