@@ -31,6 +31,15 @@ long_run() {
   esac
 }
 
+# short runs that write every kind of file (history, VTK, pictures, summary) within seconds
+short_run() {
+  case $(basename "$1") in
+    icefrac-cylinder) echo "--max-steps 2000" ;;
+    icefrac-rubble) echo "--duration 0.05" ;;
+    icefrac-floe) echo "--duration 0.01" ;;
+  esac
+}
+
 rm -rf "$work" && mkdir -p "$work" || exit 1
 cd "$work" || exit 1
 
@@ -113,7 +122,7 @@ if [ "$kind" = full-disk ]; then
   for d in "${drivers[@]}"; do
     rm -rf full/*
     # shellcheck disable=SC2046
-    "$d" $(tiny "$d") --out full/run > /dev/null 2> stderr.txt < /dev/null
+    "$d" $(tiny "$d") $(short_run "$d") --out full/run > /dev/null 2> stderr.txt < /dev/null
     rc=$?
     name=$(basename "$d")
     [ $rc -ne 0 ] || fail "$name: exit 0 on a full filesystem"

@@ -1,0 +1,82 @@
+// The drivers' output files (scene/output.hpp): a write that fails is an exception naming the
+// file, never a silent short file; summaries appear whole or not at all. /dev/full is a device
+// on which every write fails with ENOSPC: a full disk without mounting one.
+#include "support.hpp"
+
+#include <scene/output.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+using namespace icefrac::scene;
+
+namespace {
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("icefrac-test-drivers-" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+std::string slurp(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+} // namespace
+
+TEST_CASE("an output file on a full device throws WriteError naming it", "[drivers][files]") {
+  if (!fs::exists("/dev/full")) { WARN("no /dev/full: not checked"); return; }
+  OutputFile f("/dev/full");
+  f.stream() << std::string(1 << 16, 'x'); // more than a stream buffer: the device sees a write
+  try {
+    f.close();
+    FAIL("close() on /dev/full did not throw");
+  } catch (const WriteError& e) {
+    CHECK(std::string(e.what()) == "cannot write /dev/full");
+  }
+  // a history row is flushed and checked at once: the header already fails
+  CHECK_THROWS_AS(CsvWriter("/dev/full", {"a", "b"}), WriteError);
+}
+
+TEST_CASE("a file that cannot be opened throws WriteError naming it", "[drivers][files]") {
+  const fs::path missing = scratch("open") / "no" / "such" / "folder" / "history.csv";
+  CHECK_THROWS_WITH(OutputFile(missing), "cannot open " + missing.string());
+}
+
+TEST_CASE("write_file_atomic leaves the whole text or the old file, never a temporary", "[drivers][files]") {
+  const fs::path dir = scratch("atomic");
+  const fs::path file = dir / "summary.json";
+  write_file_atomic(file, "{\"a\": 1}\n");
+  CHECK(slurp(file) == "{\"a\": 1}\n");
+  write_file_atomic(file, "{\"a\": 2}\n"); // replaces
+  CHECK(slurp(file) == "{\"a\": 2}\n");
+  CHECK_FALSE(fs::exists(dir / "summary.json.tmp"));
+  // a target that is a folder: the rename fails, the temporary is removed, the error names it
+  fs::create_directories(dir / "taken" / "x");
+  CHECK_THROWS_WITH(write_file_atomic(dir / "taken", "{}"), "cannot rename into " + (dir / "taken").string());
+  CHECK_FALSE(fs::exists(dir / "taken.tmp"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("CsvWriter refuses rows beyond the stated maximum", "[drivers][files]") {
+  const fs::path dir = scratch("rows");
+  CsvWriter csv(dir / "h.csv", {"t"});
+  for (long k = 0; k < max_history_rows; ++k) csv.row({double(k)});
+  CHECK(csv.rows() == max_history_rows);
+  CHECK_THROWS_AS(csv.row({0.0}), WriteError);
+  csv.close();
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a run folder that cannot be made is a bad --out", "[drivers][files]") {
+  const fs::path dir = scratch("folder");
+  std::ofstream(dir / "a_file") << "x";
+  CHECK_THROWS_AS(make_run_folder(dir / "a_file", true), InputError);
+  make_run_folder(dir / "run", true);
+  CHECK(fs::is_directory(dir / "run" / "vtk"));
+  fs::remove_all(dir);
+}
