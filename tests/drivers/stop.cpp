@@ -16,9 +16,9 @@ using namespace icefrac::scene;
 
 namespace {
 struct SignalReset { // the flag is process-wide: each test starts and ends without one
-  SignalReset() { detail::interrupt_signal().store(0); }
+  SignalReset() { icefrac::scene::detail::interrupt_signal().store(0); }
   ~SignalReset() {
-    detail::interrupt_signal().store(0);
+    icefrac::scene::detail::interrupt_signal().store(0);
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
   }
