@@ -366,7 +366,9 @@ inline Result run(const Options& o, const Hooks& hooks = {}) {
       res.peak_stress = stress;
       res.strain_at_peak = strain;
     }
-    T moved = 0; // a NaN displacement propagates (no std::max), so the finiteness check costs nothing
+    // a NaN displacement propagates (no std::max), so the finiteness check costs nothing; a
+    // square that overflows (a sphere 1e154 m away) counts as non-finite too
+    T moved = 0;
     for (std::size_t q = 0; q < p.size(); ++q) {
       const T d2 = (p.position[q] - anchor[q]).squaredNorm();
       if (!(d2 <= moved)) moved = d2;

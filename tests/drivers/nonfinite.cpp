@@ -1,6 +1,7 @@
 // A driver whose state turns non-finite stops at once and says at which step (issue 18): the
 // cylinder driven far past what its options allow (the CLI refuses such a strain rate; run()
-// takes it, as a library caller could), so the plates send the spheres to inf within steps.
+// takes it, as a library caller could): the end particles move 1e292 m a step, whose square
+// (the Verlet displacement the driver already reduces every step) overflows on the first step.
 #include "support.hpp"
 
 #include <cylinder/cylinder.hpp>
@@ -16,9 +17,10 @@ TEST_CASE("a cylinder run whose state turns non-finite stops at that step", "[dr
   o.radius = 5e-3;
   o.cell_spheres = 50;
   o.threads = 1;
+  o.loading = Loading::ends;
   o = with_mode_defaults(o);
-  o.strain_rate = 1e300; // the plates cross the specimen in one step: the contact force overflows
-  o.max_strain = 1e308; // and no strain limit stops it first
+  o.strain_rate = 1e300;
+  o.max_strain = 1e308; // no strain limit stops it first
   o.max_steps = 1000;
   long last_sample = -1;
   Hooks hooks;
