@@ -6,22 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 start=$(date +%s)
-bash scripts/setup-debian.sh
-
-packages=(lammps liblammps-dev libfmt-dev openmpi-bin libdeal.ii-dev python3)
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  as_root=()
-  [ "$(id -u)" -eq 0 ] || as_root=(sudo)
-  echo "engines: installing ${missing[*]}"
-  "${as_root[@]}" apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive "${as_root[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
-else
-  echo "engines: all engine packages present"
-fi
+bash scripts/setup-debian.sh lammps liblammps-dev libfmt-dev openmpi-bin libdeal.ii-dev python3
 
 # Open MPI refuses to run as root unless told; CI containers run as root.
 if [ "$(id -u)" -eq 0 ]; then

@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # Installs what icefrac's build, tests, benchmarks and drivers need from Debian 12's packages,
 # only what is missing, so it is safe to run again. Run as root, or with sudo available.
+#   bash scripts/setup-debian.sh [extra-package ...]
+# The extras are what an opt-in step adds (engines.sh: LAMMPS, deal.II, Open MPI; fuzz.sh:
+# clang and its libFuzzer runtime): one install path for all of them.
 # (gfortran: the UMAT test host in examples/umat calls the library as a Fortran FE code does.)
 set -euo pipefail
-packages=(build-essential cmake libeigen3-dev catch2 libbenchmark-dev libcli11-dev nlohmann-json3-dev libomp-dev gnuplot-nox gfortran)
+packages=(build-essential cmake libeigen3-dev catch2 libbenchmark-dev libcli11-dev nlohmann-json3-dev libomp-dev gnuplot-nox gfortran "$@")
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
