@@ -16,6 +16,7 @@ target_link_libraries(icefrac INTERFACE Eigen3::Eigen)
 option(ICEFRAC_BUILD_TESTS "Build the Catch2 test suite" ${PROJECT_IS_TOP_LEVEL})
 option(ICEFRAC_BUILD_BENCH "Build icefrac-bench (Google Benchmark) and the trade-off programs" ${PROJECT_IS_TOP_LEVEL})
 option(ICEFRAC_BUILD_EXAMPLES "Build the example drivers" ${PROJECT_IS_TOP_LEVEL})
+option(ICEFRAC_FUZZ_REPLAY "Replay the fuzz corpus in the test suite" ON)
 option(ICEFRAC_BUILD_FUZZ "Build the libFuzzer harnesses (clang++ only; scripts/fuzz.sh)" OFF)
 
 # --- install and export: find_package(icefrac CONFIG REQUIRED) from an installed prefix

@@ -28,8 +28,11 @@ foreach(module ${module_dirs})
   catch_discover_tests(${target} TEST_PREFIX "${module}: ")
 endforeach()
 
-# Fuzz harnesses replay their corpus in the normal suite (tests/fuzz/CMakeLists.txt).
-add_subdirectory(fuzz)
+# Fuzz harnesses replay their corpus in the normal suite (tests/fuzz/CMakeLists.txt). The asan
+# preset leaves them out: scripts/fuzz.sh replays the same corpus under ASan + UBSan first.
+if(ICEFRAC_FUZZ_REPLAY)
+  add_subdirectory(fuzz)
+endif()
 
 # The package works for a consumer both ways: installed + find_package, and add_subdirectory.
 foreach(mode install subdirectory)
@@ -37,6 +40,8 @@ foreach(mode install subdirectory)
            COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DICEFRAC_SOURCE_DIR=${PROJECT_SOURCE_DIR}
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-${mode}
                    -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+  # label `package`: the consumer builds without sanitizers, so the asan run leaves it out
+  set_tests_properties("package: consumer via ${mode}" PROPERTIES LABELS package)
 endforeach()
 
 # The elastic path (Material<Elastic>, PlaneStress) opens no yield or viscoplastic header.
