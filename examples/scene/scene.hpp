@@ -19,7 +19,9 @@
 //
 // 2D scenes (discs) set Newton::planar; non-spherical bodies use Interactions::compute with
 // their own geometry and set principal inertia (the integrator then solves Euler's equations).
-// Output: CsvWriter, write_vtk, Progress, plot_csv; catch_interrupt / interrupted for SIGINT.
+// Output: OutputFile, write_file_atomic, CsvWriter, write_vtk, Progress, plot_csv (output.hpp);
+// catch_interrupt / interrupt_requested for SIGINT and SIGTERM, NonFiniteState (stop.hpp);
+// the memory and output budgets of a run (budget.hpp).
 #include "integrator.hpp"
 #include "interactions.hpp"
 #include "neighbours.hpp"
