@@ -6,7 +6,6 @@
 // for ParaView, a progress line on stderr, and a stress-strain picture (gnuplot PNG when
 // installed, else an SVG). The signal flag lives in stop.hpp.
 #include "budget.hpp"
-#include "input_error.hpp"
 #include "particles.hpp"
 #include "stop.hpp"
 
@@ -80,12 +79,12 @@ inline void write_file_atomic(const std::filesystem::path& file, const std::stri
   }
 }
 
-/// Creates the run folder (with vtk/ in it when asked). A path that cannot be a folder is a bad
-/// --out: InputError (exit 2) naming it.
+/// Creates the run folder (with vtk/ in it when asked). A folder that cannot be made is a run
+/// that cannot write its files: WriteError (exit 1) naming --out and the reason.
 inline void make_run_folder(const std::filesystem::path& dir, bool vtk) {
   std::error_code ec;
   std::filesystem::create_directories(vtk ? dir / "vtk" : dir, ec);
-  if (ec) throw InputError("--out " + dir.string() + ": cannot create the run folder (" + ec.message() + ")");
+  if (ec) throw WriteError(dir, "--out: cannot create the run folder (" + ec.message() + ")");
 }
 
 /// A CSV time series, flushed and checked row by row, at most max_history_rows rows

@@ -72,10 +72,10 @@ TEST_CASE("CsvWriter refuses rows beyond the stated maximum", "[drivers][files]"
   fs::remove_all(dir);
 }
 
-TEST_CASE("a run folder that cannot be made is a bad --out", "[drivers][files]") {
+TEST_CASE("a run folder that cannot be made is a failed write naming --out", "[drivers][files]") {
   const fs::path dir = scratch("folder");
   std::ofstream(dir / "a_file") << "x";
-  CHECK_THROWS_AS(make_run_folder(dir / "a_file", true), InputError);
+  CHECK_THROWS_AS(make_run_folder(dir / "a_file", true), WriteError);
   make_run_folder(dir / "run", true);
   CHECK(fs::is_directory(dir / "run" / "vtk"));
   fs::remove_all(dir);
