@@ -121,11 +121,19 @@ TEMPLATE_TEST_CASE("bad normal-model parameters name themselves", "[hertz][error
   auto names = [](auto&& fn, const char* name) { test::require_parameter_error(fn, name); };
   names([&] { HertzNormal<T>::make(T(0)); }, "E_star");
   names([&] { HertzNormal<T>::make(inf); }, "E_star");
-  names([&] { HertzNormal<T>::from_materials(T(-1), T(0.3), T(1), T(0.3)); }, "E1");
-  names([&] { HertzNormal<T>::from_materials(T(1), T(0.3), nan, T(0.3)); }, "E2");
-  names([&] { HertzNormal<T>::from_materials(T(1), T(0.6), T(1), T(0.3)); }, "nu1");
-  names([&] { HertzNormal<T>::from_materials(T(1), T(0.3), T(1), T(-1)); }, "nu2");
+  // the physical range (core/range.hpp): a modulus of 1e286 Pa passed the old positivity check
+  // and overflowed the force (a fuzzing finding, tests/fuzz/corpus/contact/regression-2)
+  names([&] { HertzNormal<T>::make(T(1e30)); }, "E_star");
+  names([&] { HertzNormal<T>::make(T(10)); }, "E_star");
+  names([&] { HertzNormal<T>::from_materials(T(-1), T(0.3), T(1e9), T(0.3)); }, "E1");
+  names([&] { HertzNormal<T>::from_materials(T(1e13), T(0.3), T(1e9), T(0.3)); }, "E1");
+  names([&] { HertzNormal<T>::from_materials(T(1e9), T(0.3), nan, T(0.3)); }, "E2");
+  names([&] { HertzNormal<T>::from_materials(T(1e9), T(0.3), T(1), T(0.3)); }, "E2");
+  names([&] { HertzNormal<T>::from_materials(T(1e9), T(0.6), T(1e9), T(0.3)); }, "nu1");
+  names([&] { HertzNormal<T>::from_materials(T(1e9), T(0.3), T(1e9), T(-1)); }, "nu2");
+  CHECK(HertzNormal<T>::from_materials(T(1e9), T(0.3), inf, T(0.3)).effective_modulus() > T(1e9)); // a rigid wall
   names([&] { HertzLineNormal<T>::make(T(1e9), T(0)); }, "length");
   names([&] { HertzLineNormal<T>::make(nan, T(1)); }, "E_star");
   names([&] { LinearNormal<T>::make(T(-5)); }, "k_n");
+  names([&] { LinearNormal<T>::make(T(1e25)); }, "k_n");
 }

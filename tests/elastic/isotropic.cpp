@@ -98,3 +98,20 @@ TEMPLATE_TEST_CASE("bad elastic parameters are refused with the parameter's name
   CHECK_THROWS_WITH(E::from_bulk_shear(nan, T(1e9)), Catch::Contains("'K'"));
   CHECK_THROWS_AS(E::from_bulk_shear(T(1e9), inf), ParameterError);
 }
+
+TEMPLATE_TEST_CASE("moduli outside their physical range, given or derived, name themselves", "[elastic][errors]", float,
+                   double) {
+  using T = TestType;
+  // core/range.hpp: E in [1e3, 1e12] Pa; K and G, given or derived, in [1e2, 1e15] Pa
+  test::require_parameter_error([] { IsotropicElastic<T>::from_young_poisson(T(1e30), T(0.3)); }, "E");
+  test::require_parameter_error([] { IsotropicElastic<T>::from_young_poisson(T(1), T(0.3)); }, "E");
+  test::require_parameter_error([] { IsotropicElastic<T>::from_young_poisson(T(9.5e9), T(0.5)); }, "nu");
+  // nu legal but so close to 0.5 that K = E / (3 (1 - 2 nu)) leaves its range (1.6e16 Pa)
+  test::require_parameter_error([] { IsotropicElastic<T>::from_young_poisson(T(1e12), T(0.49999)); }, "K (from E and nu)");
+  // nu legal but so close to -1 that G = E / (2 (1 + nu)) does (5e15 Pa)
+  test::require_parameter_error([] { IsotropicElastic<T>::from_young_poisson(T(1e12), T(-0.9999)); }, "G (from E and nu)");
+  test::require_parameter_error([] { IsotropicElastic<T>::from_bulk_shear(T(1e16), T(3.6e9)); }, "K");
+  test::require_parameter_error([] { IsotropicElastic<T>::from_bulk_shear(T(7.9e9), T(0)); }, "G");
+  // K and G each in range, but the E they give (9 K G / (3K + G), about 3 G) is above 1e12 Pa
+  test::require_parameter_error([] { IsotropicElastic<T>::from_bulk_shear(T(1e15), T(1e15)); }, "E (from K and G)");
+}

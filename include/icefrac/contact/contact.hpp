@@ -71,7 +71,8 @@ public:
 
   /// dt [s] >= 0. NaN/Inf in any input (or dt < 0): zero forces, spring unchanged,
   /// Status::non_finite_input. A normal model that cannot evaluate (Hertz with R* <= 0):
-  /// zero forces, spring unchanged, Status::degenerate.
+  /// zero forces, spring unchanged, Status::degenerate. A force or energy the scalar cannot hold
+  /// (from either slot or their sum): zero forces, spring unchanged, Status::out_of_range.
   template <int D>
   ContactResult<T, D> update(const TangentialSpring<T, D>& spring, const ContactKinematics<T, D>& k, T dt) const noexcept {
     ContactResult<T, D> r;
@@ -103,6 +104,13 @@ public:
     r.elastic_energy = n.energy + t.stored;
     r.sliding = t.sliding;
     r.status = t.status;
+    if (succeeded(r.status) && !(std::isfinite(r.normal_force) && std::isfinite(r.damping_dissipated) &&
+                                 std::isfinite(r.elastic_energy) && std::isfinite(r.friction_dissipated) &&
+                                 r.tangential_force.allFinite() && r.spring.displacement.allFinite())) {
+      r = ContactResult<T, D>{};
+      r.spring = spring;
+      r.status = Status::out_of_range;
+    }
     return r;
   }
 

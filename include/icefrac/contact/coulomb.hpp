@@ -26,6 +26,7 @@
 #include <algorithm>
 #include <cmath>
 #include <concepts>
+#include <limits>
 #include <type_traits>
 
 namespace icefrac {
@@ -57,6 +58,18 @@ concept TangentialModel = requires(const M& model, typename M::scalar_type x, co
   { model.update(s3, v3, x, x, x) } noexcept -> std::same_as<TangentialResult<typename M::scalar_type, 3>>;
 };
 
+namespace detail {
+/// |v| without under- or overflow of its squares: the plain sqrt(v.v) on the hot path, Eigen's
+/// scaled stableNorm when v.v left the normal range (a trial force of 1e-170 N would otherwise
+/// have norm 0 and pass the Coulomb test against a limit of 0).
+template <class V> typename V::Scalar safe_norm(const V& v) noexcept {
+  using T = typename V::Scalar;
+  const T n2 = v.squaredNorm();
+  if (n2 >= std::numeric_limits<T>::min() && n2 <= std::numeric_limits<T>::max()) return std::sqrt(n2);
+  return n2 == T(0) && v.cwiseAbs().maxCoeff() == T(0) ? T(0) : v.stableNorm();
+}
+} // namespace detail
+
 /// The spring turned into the tangent plane of a new unit normal n, keeping its length.
 template <class T, int D>
 TangentialSpring<T, D> project_spring(const TangentialSpring<T, D>& s, const TangentVector<T, D>& n) noexcept {
@@ -72,9 +85,10 @@ public:
   using scalar_type = T;
   using law_type = Law;
 
-  /// law: the friction coefficient as a function of slip speed; stiffness_ratio k_t / k_n [-] > 0.
+  /// law: the friction coefficient as a function of slip speed; stiffness_ratio k_t / k_n [-] in
+  /// [1e-3, 1e3] (Mindlin's is 2/3 to 1 for nu in [0, 0.5]).
   static CoulombFriction make(Law law, T stiffness_ratio) {
-    check::positive("stiffness_ratio", stiffness_ratio, "(0, inf)");
+    check::closed("stiffness_ratio", stiffness_ratio, T(1e-3), T(1e3), "[1e-3, 1e3]");
     return CoulombFriction(law, stiffness_ratio);
   }
 
@@ -82,7 +96,8 @@ public:
   /// body 1 with respect to body 2 at the contact, in the tangent plane; F_n [N]: normal force
   /// (<= 0: no friction, the spring is released); k_n [N/m] >= 0: current normal stiffness;
   /// dt [s] >= 0. NaN/Inf anywhere, or k_n < 0 or dt < 0: zero force, spring unchanged,
-  /// Status::non_finite_input.
+  /// Status::non_finite_input. A force, spring or energy the scalar cannot hold: zero force,
+  /// spring unchanged, Status::out_of_range.
   template <int D>
   TangentialResult<T, D> update(const TangentialSpring<T, D>& spring, const std::type_identity_t<TangentVector<T, D>>& v_t,
                                 T F_n, T k_n, T dt) const noexcept {
@@ -97,13 +112,13 @@ public:
     const T k_t = ratio_ * k_n;
     const TangentVector<T, D> u_trial = spring.displacement + v_t * dt;
     const TangentVector<T, D> f_trial = -k_t * u_trial;
-    const T f_trial_norm = f_trial.norm();
+    const T f_trial_norm = detail::safe_norm(f_trial);
     const T limit = F_n > T(0) ? law_.mu(v_t.norm()) * F_n : T(0); // Coulomb: |F_t| <= mu F_n
     if (f_trial_norm <= limit) {                                     // stick
       r.force = f_trial;
       r.spring.displacement = u_trial;
       r.stored = k_t > T(0) ? f_trial_norm * f_trial_norm / (T(2) * k_t) : T(0);
-      return r;
+      return checked(r, spring);
     }
     // slip: back onto the limit along the trial direction; the spring shrinks to match
     r.sliding = true;
@@ -115,7 +130,7 @@ public:
     r.stored = limit * limit / (T(2) * k_t);
     const T work = -((-k_t * spring.displacement + r.force) / T(2)).dot(v_t) * dt;
     r.dissipated = std::max(before + work - r.stored, T(0));
-    return r;
+    return checked(r, spring);
   }
 
   T stiffness_ratio() const noexcept { return ratio_; }
@@ -123,6 +138,14 @@ public:
 
 private:
   CoulombFriction(Law law, T ratio) : law_(law), ratio_(ratio) {}
+  template <int D> static TangentialResult<T, D> checked(const TangentialResult<T, D>& r, const TangentialSpring<T, D>& spring) noexcept {
+    if (r.force.allFinite() && r.spring.displacement.allFinite() && std::isfinite(r.stored) && std::isfinite(r.dissipated))
+      return r;
+    TangentialResult<T, D> refused;
+    refused.spring = spring;
+    refused.status = Status::out_of_range;
+    return refused;
+  }
   Law law_;
   T ratio_; ///< k_t / k_n [-]
 };

@@ -2,7 +2,7 @@
 // Damping: viscous contact damping as a fraction of critical (seed 001 section 4.3: LS-DYNA's
 // VDC, 20 percent in every simulation) and mass-weighted damping D = zeta 4 pi f_low
 // (seed 001 eq 22) for the motion of free fragments.
-#include "icefrac/core/error.hpp"
+#include "icefrac/core/range.hpp"
 
 #include <cmath>
 #include <concepts>
@@ -26,9 +26,9 @@ template <class T> inline constexpr T seed001_contact_damping_ratio = T(0.2);
 template <class T> class ViscousDamping {
 public:
   using scalar_type = T;
-  /// zeta [-] >= 0 fraction of critical damping.
+  /// zeta [-] fraction of critical damping in [0, 100] (core/range.hpp).
   static ViscousDamping make(T zeta = seed001_contact_damping_ratio<T>) {
-    check::non_negative("zeta", zeta);
+    range::damping_ratio("zeta", zeta);
     return ViscousDamping(zeta);
   }
   T coefficient(T k_n, T m) const noexcept { return T(2) * zeta_ * std::sqrt(k_n * m); } ///< [N s/m]
@@ -66,10 +66,10 @@ template <class T> inline constexpr T seed001_f_low = T(2.5); ///< [Hz]
 template <class T> class MassDamping {
 public:
   using scalar_type = T;
-  /// zeta [-] >= 0 damping ratio; f_low [Hz] > 0 lowest frequency.
+  /// zeta [-] damping ratio in [0, 100]; f_low [Hz] lowest frequency in [1e-9, 1e12] Hz.
   static MassDamping make(T zeta, T f_low) {
-    check::non_negative("zeta", zeta);
-    check::positive("f_low", f_low, "(0, inf) Hz");
+    range::damping_ratio("zeta", zeta);
+    range::frequency("f_low", f_low);
     return MassDamping(mass_damping_coefficient(zeta, f_low));
   }
   T coefficient() const noexcept { return D_; } ///< D [1/s]

@@ -2,7 +2,7 @@
 // Friction coefficient laws for the Coulomb slot (contact/coulomb.hpp): the velocity-dependent
 // decay of seed 001 eq 21 (LS-DYNA's static/dynamic/decay form) with the paper's coefficient
 // sets as named constants, and a constant coefficient.
-#include "icefrac/core/error.hpp"
+#include "icefrac/core/range.hpp"
 
 #include <cmath>
 #include <concepts>
@@ -40,11 +40,12 @@ template <class T> class FrictionDecay {
 public:
   using scalar_type = T;
 
-  /// mu_S [-] >= 0, mu_D [-] >= 0, D_c [s/m] >= 0 (0: constant mu_S).
+  /// mu_S [-], mu_D [-] in [0, 100] (core/range.hpp); D_c [s/m] in [0, 1e9] (0: constant mu_S;
+  /// 1e9 s/m decays over 1 nm/s, below any slip speed a DEM step resolves).
   static FrictionDecay make(T mu_S, T mu_D, T D_c) {
-    check::non_negative("mu_S", mu_S);
-    check::non_negative("mu_D", mu_D);
-    check::non_negative("D_c", D_c, "[0, inf) s/m");
+    range::friction("mu_S", mu_S);
+    range::friction("mu_D", mu_D);
+    check::closed("D_c", D_c, T(0), T(1e9), "[0, 1e9] s/m");
     return FrictionDecay(mu_S, mu_D, D_c);
   }
   static FrictionDecay make(const FrictionCoefficients<T>& c) { return make(c.mu_static, c.mu_dynamic, c.decay); }
@@ -81,9 +82,9 @@ private:
 template <class T> class ConstantFriction {
 public:
   using scalar_type = T;
-  /// mu [-] >= 0.
+  /// mu [-] in [0, 100] (core/range.hpp).
   static ConstantFriction make(T mu) {
-    check::non_negative("mu", mu);
+    range::friction("mu", mu);
     return ConstantFriction(mu);
   }
   T mu(T) const noexcept { return mu_; }

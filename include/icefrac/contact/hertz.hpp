@@ -14,28 +14,35 @@ template <class T> class HertzNormal {
 public:
   using scalar_type = T;
 
-  /// E_star [Pa] > 0 effective modulus (see effective_modulus).
+  /// E_star [Pa] effective modulus (see effective_modulus) in [1e2, 1e15] Pa, the range of a
+  /// derived modulus (core/range.hpp): two bodies of E = 1e3 Pa give E* near 5e2 Pa.
   static HertzNormal make(T E_star) {
-    check::positive("E_star", E_star, "(0, inf) Pa");
+    range::derived_modulus("E_star", E_star);
     return HertzNormal(E_star);
   }
-  /// E [Pa] > 0 and nu [-] in (-1, 0.5] of each body; E2 = +inf for a rigid wall.
+  /// E [Pa] in [1e3, 1e12] Pa and nu [-] in (-1, 0.5] of each body; E2 = +inf for a rigid wall.
+  /// The E* they give must lie in [1e2, 1e15] Pa (make).
   static HertzNormal from_materials(T E1, T nu1, T E2, T nu2) {
-    check::positive("E1", E1, "(0, inf) Pa");
-    check::require(E2 > T(0) && !std::isnan(E2), "E2", E2, "(0, inf] Pa");
+    range::modulus("E1", E1);
+    check::require(std::isinf(E2) ? E2 > T(0) : E2 >= T(1e3) && E2 <= T(1e12), "E2", E2,
+                   "[1e3, 1e12] Pa or +inf (a rigid wall)");
     check::require(nu1 > T(-1) && nu1 <= T(0.5), "nu1", nu1, "(-1, 0.5]");
     check::require(nu2 > T(-1) && nu2 <= T(0.5), "nu2", nu2, "(-1, 0.5]");
     return make(icefrac::effective_modulus(E1, nu1, E2, nu2));
   }
 
   /// delta [m] overlap, R* [m] effective radius. delta <= 0: no contact (zero, ok).
-  /// R* <= 0 or NaN with delta > 0: zero response, Status::degenerate.
+  /// R* <= 0 or NaN with delta > 0: zero response, Status::degenerate. A force or energy the
+  /// scalar cannot hold (an overlap and radius far beyond any contact's): zero response,
+  /// Status::out_of_range.
   NormalResponse<T> response(T delta, T R) const noexcept {
     if (!(delta > T(0))) return {};
     if (!(R > T(0))) return {T(0), T(0), T(0), Status::degenerate};
-    const T a = std::sqrt(R * delta); // contact radius [m]
+    const T a = std::sqrt(R) * std::sqrt(delta); // contact radius [m]; sqrt(R delta) could overflow
     const T F = T(4) / T(3) * E_ * a * delta;
-    return {F, T(2) * E_ * a, T(2) / T(5) * F * delta, Status::ok};
+    const T energy = T(2) / T(5) * F * delta;
+    if (!std::isfinite(energy)) return {T(0), T(0), T(0), Status::out_of_range}; // energy >= F delta / 3
+    return {F, T(2) * E_ * a, energy, Status::ok};
   }
   T effective_modulus() const noexcept { return E_; }
 
@@ -51,15 +58,19 @@ private:
 template <class T> class HertzLineNormal {
 public:
   using scalar_type = T;
-  /// E_star [Pa] > 0 effective modulus; length [m] > 0 of the line (the floe thickness in 2D).
+  /// E_star [Pa] effective modulus in [1e2, 1e15] Pa; length [m] of the line (the floe thickness
+  /// in 2D) in [1e-9, 1e7] m (core/range.hpp).
   static HertzLineNormal make(T E_star, T length) {
-    check::positive("E_star", E_star, "(0, inf) Pa");
-    check::positive("length", length, "(0, inf) m");
+    range::derived_modulus("E_star", E_star);
+    range::length("length", length);
     return HertzLineNormal(E_star, length);
   }
+  /// delta <= 0: no contact. An energy the scalar cannot hold: zero response, Status::out_of_range.
   NormalResponse<T> response(T delta, T /*R*/) const noexcept {
     if (!(delta > T(0))) return {};
-    return {k_ * delta, k_, k_ * delta * delta / T(2), Status::ok};
+    const T energy = k_ * delta * delta / T(2);
+    if (!std::isfinite(energy)) return {T(0), T(0), T(0), Status::out_of_range};
+    return {k_ * delta, k_, energy, Status::ok};
   }
   T stiffness() const noexcept { return k_; } ///< pi/4 E* L [N/m]
 

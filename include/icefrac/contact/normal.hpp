@@ -1,7 +1,7 @@
 #pragma once
 // The normal slot of a contact: the NormalModel concept, the pair-geometry helpers (effective
 // radius, modulus and mass) and the linear spring, the simple alternative to Hertz.
-#include "icefrac/core/error.hpp"
+#include "icefrac/core/range.hpp"
 #include "icefrac/core/status.hpp"
 
 #include <cmath>
@@ -40,14 +40,17 @@ template <class T> T effective_mass(T m1, T m2) noexcept { return T(1) / (T(1) /
 template <class T> class LinearNormal {
 public:
   using scalar_type = T;
-  /// k_n [N/m] > 0.
+  /// k_n [N/m] in [1e-6, 1e19] N/m (core/range.hpp).
   static LinearNormal make(T k_n) {
-    check::positive("k_n", k_n, "(0, inf) N/m");
+    range::stiffness("k_n", k_n);
     return LinearNormal(k_n);
   }
+  /// delta <= 0: no contact. An energy the scalar cannot hold: zero response, Status::out_of_range.
   NormalResponse<T> response(T delta, T /*R*/) const noexcept {
     if (!(delta > T(0))) return {};
-    return {k_ * delta, k_, k_ * delta * delta / T(2), Status::ok};
+    const T energy = k_ * delta * delta / T(2);
+    if (!std::isfinite(energy)) return {T(0), T(0), T(0), Status::out_of_range};
+    return {k_ * delta, k_, energy, Status::ok};
   }
   T stiffness() const noexcept { return k_; }
 

@@ -42,11 +42,14 @@ template <class T> T lode_from(T j2, T j3) noexcept { return std::asin(sin3_lode
 
 namespace detail {
 /// The deviator divided by its largest component: J3/J2^(3/2) is scale-free, and this keeps it
-/// representable from 1e-30 to 1e30 Pa in float.
+/// representable from the smallest denormal to max/64 in float as in double. Below about
+/// min/4 (a deviator of denormals: tiny shears on no mean stress) 1/scale overflows to inf and
+/// would turn the scaled deviator into inf and NaN, so there each entry is divided instead.
 template <class T> Sym6<T> scaled_deviator(const Sym6<T>& m, T& scale) noexcept {
   Sym6<T> s = deviator(m);
   scale = s.cwiseAbs().maxCoeff();
-  if (scale > T(0)) s *= T(1) / scale;
+  if (scale >= std::numeric_limits<T>::min()) s *= T(1) / scale;
+  else if (scale > T(0)) s /= scale; // rare: off the hot path
   return s;
 }
 } // namespace detail

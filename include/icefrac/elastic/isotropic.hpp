@@ -1,7 +1,7 @@
 #pragma once
 // Isotropic linear elasticity in rate form, seed 000 eq 1:
 //   d(eps)/dt = d(sigma')/dt / (2G) + d(sigma_kk)/dt / (9K) delta.
-#include "icefrac/core/error.hpp"
+#include "icefrac/core/range.hpp"
 #include "icefrac/core/tensor.hpp"
 
 namespace icefrac {
@@ -10,18 +10,24 @@ template <class T> class IsotropicElastic {
 public:
   using scalar_type = T;
 
-  /// K [Pa] bulk modulus, G [Pa] shear modulus, both > 0.
+  /// K [Pa] bulk modulus, G [Pa] shear modulus, both in [1e2, 1e15] Pa, and the E they give in
+  /// [1e3, 1e12] Pa (core/range.hpp).
   static IsotropicElastic from_bulk_shear(T K, T G) {
-    check::positive("K", K, "(0, inf) Pa");
-    check::positive("G", G, "(0, inf) Pa");
+    range::derived_modulus("K", K);
+    range::derived_modulus("G", G);
+    range::modulus("E (from K and G)", T(9) * K * G / (T(3) * K + G));
     return IsotropicElastic(K, G);
   }
 
-  /// E [Pa] Young's modulus > 0, nu [-] Poisson's ratio in (-1, 0.5).
+  /// E [Pa] Young's modulus in [1e3, 1e12] Pa, nu [-] Poisson's ratio in (-1, 0.5); the derived
+  /// K and G must lie in [1e2, 1e15] Pa (nu near -1 or 0.5 sends one of them to 0 or inf).
   static IsotropicElastic from_young_poisson(T E, T nu) {
-    check::positive("E", E, "(0, inf) Pa");
-    check::open("nu", nu, T(-1), T(0.5), "(-1, 0.5)");
-    return IsotropicElastic(E / (T(3) * (T(1) - T(2) * nu)), E / (T(2) * (T(1) + nu)));
+    range::modulus("E", E);
+    range::poisson("nu", nu);
+    const T K = E / (T(3) * (T(1) - T(2) * nu)), G = E / (T(2) * (T(1) + nu));
+    range::derived_modulus("K (from E and nu)", K);
+    range::derived_modulus("G (from E and nu)", G);
+    return IsotropicElastic(K, G);
   }
 
   T bulk() const noexcept { return K_; }  ///< K [Pa]
