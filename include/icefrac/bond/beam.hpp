@@ -13,11 +13,12 @@
 // the opposite, plus the moment of the force about its centre, which the caller's lever arm gives).
 // So a separating pair (v_n > 0) gets Fn < 0: the bond pulls particle 2 back; the tension in the
 // beam is -Fn.
-#include "icefrac/core/error.hpp"
+#include "icefrac/core/range.hpp"
 #include "icefrac/core/status.hpp"
 #include "icefrac/core/tensor.hpp"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace icefrac {
@@ -51,22 +52,23 @@ public:
   /// r_b [m] bond (beam) radius; S_n, S_t [Pa/m] normal and shear stiffness per unit area;
   /// sigma_c [Pa] normal (tension plus bending) strength, tau_c [Pa] shear strength of the beam (+inf: unbreakable).
   static BeamBond make(T bond_radius, T normal_stiffness, T shear_stiffness, T normal_strength, T shear_strength) {
-    check::positive("bond_radius", bond_radius, "(0, inf) m");
-    check::positive("normal_stiffness", normal_stiffness, "(0, inf) Pa/m");
-    check::positive("shear_stiffness", shear_stiffness, "(0, inf) Pa/m");
-    check::require(normal_strength > T(0) && !std::isnan(normal_strength), "normal_strength", normal_strength,
-                   "(0, inf] Pa");
-    check::require(shear_strength > T(0) && !std::isnan(shear_strength), "shear_strength", shear_strength,
-                   "(0, inf] Pa");
+    // physical ranges (core/range.hpp); +inf strengths make an unbreakable beam
+    range::length("bond_radius", bond_radius);
+    range::area_stiffness("normal_stiffness", normal_stiffness);
+    range::area_stiffness("shear_stiffness", shear_stiffness);
+    check::require(normal_strength == std::numeric_limits<T>::infinity() || (normal_strength >= T(1e-3) && normal_strength <= T(1e11)),
+                   "normal_strength", normal_strength, "[1e-3, 1e11] Pa or +inf");
+    check::require(shear_strength == std::numeric_limits<T>::infinity() || (shear_strength >= T(1e-3) && shear_strength <= T(1e11)),
+                   "shear_strength", shear_strength, "[1e-3, 1e11] Pa or +inf");
     return BeamBond(bond_radius, normal_stiffness, shear_stiffness, normal_strength, shear_strength);
   }
 
   /// A beam of length L [m] (centre distance) made of a material with moduli E, G [Pa]:
   /// S_n = E / L, S_t = G / L (so S_n A = E A / L is the axial spring of the beam).
   static BeamBond from_moduli(T bond_radius, T length, T young, T shear_modulus, T normal_strength, T shear_strength) {
-    check::positive("length", length, "(0, inf) m");
-    check::positive("young", young, "(0, inf) Pa");
-    check::positive("shear_modulus", shear_modulus, "(0, inf) Pa");
+    range::length("length", length);
+    range::modulus("young", young);
+    range::derived_modulus("shear_modulus", shear_modulus);
     return make(bond_radius, young / length, shear_modulus / length, normal_strength, shear_strength);
   }
 

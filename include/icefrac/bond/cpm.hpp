@@ -21,7 +21,7 @@
 //  - eq 8 is elastic; Yade returns sigmaT onto |sigmaT| <= sigmaT_0 (1 - omega) - sigmaN tan(phi),
 //    with the lagged plastic-strain update (YadeLaggedPlasticStrain);
 //  - eq 10's c0 is Yade's independent input sigmaT (bond/cpm_ice.hpp computes it from eq 10).
-#include "icefrac/core/error.hpp"
+#include "icefrac/core/range.hpp"
 #include "icefrac/core/status.hpp"
 #include "icefrac/core/tensor.hpp"
 
@@ -248,15 +248,15 @@ template <class T> struct CpmBondGeometry {
 
   /// Two spheres of radii R1, R2 [m] whose centres are `distance` [m] apart when the bond forms.
   static CpmBondGeometry sphere_sphere(T R1, T R2, T distance) {
-    check::positive("R1", R1, "(0, inf) m");
-    check::positive("R2", R2, "(0, inf) m");
-    check::positive("distance", distance, "(0, inf) m (a zero-length bond has no strain)");
+    range::length("R1", R1);
+    range::length("R2", R2);
+    range::length("distance", distance); // > 0: a zero-length bond has no strain
     const T r = std::min(R1, R2);
     return {std::numbers::pi_v<T> * r * r, distance, R1 + R2 - distance};
   }
   /// A sphere of radius R [m] bonded to a facet, wall or box: L0 = R, A = pi R^2, refPD = 0.
   static CpmBondGeometry sphere_wall(T R) {
-    check::positive("R", R, "(0, inf) m");
+    range::length("R", R);
     return {std::numbers::pi_v<T> * R * R, R, T(0)};
   }
   /// kn = E A / L0 [N/m] (Yade kn), for time-step estimates.
@@ -424,11 +424,14 @@ private:
   }
 
   static void validate(const CpmMaterial<T>& m) {
-    // a bond modulus from soft polymers to diamond: outside it kn dt^2/m under- or overflows
-    check::closed("young", m.young, T(1e3), T(1e12), "[1e3, 1e12] Pa");
+    // physical ranges (core/range.hpp). A bond modulus from soft polymers to diamond: outside it
+    // kn dt^2/m under- or overflows. With the density's range the wave speed sqrt(young/density)
+    // lies in [0.1, 1e6] m/s, inside range::wave_speed, so it needs no check of its own.
+    range::modulus("young", m.young);
     check::positive("poisson", m.poisson, "(0, inf) (CPM's poisson is G/E = ks/kn, not a Poisson ratio)");
-    check::half_open("frictionAngle", m.friction_angle, T(0), std::numbers::pi_v<T> / T(2), "[0, pi/2) rad");
-    check::non_negative("sigmaT", m.cohesion, "[0, inf) Pa (the cohesion; must be given, Yade's default is NaN)");
+    range::friction_angle("frictionAngle", m.friction_angle);
+    check::require(std::isfinite(m.cohesion) && (m.cohesion == T(0) || (m.cohesion >= T(1e-3) && m.cohesion <= T(1e11))),
+                   "sigmaT", m.cohesion, "{0} or [1e-3, 1e11] Pa (the cohesion; must be given, Yade's default is NaN)");
     check::positive("epsCrackOnset", m.eps_crack_onset, "(0, inf) (must be given; Yade's default is NaN)");
     if (Damage::accepts_rel_ductility_one)
       check::require(std::isfinite(m.rel_ductility) && m.rel_ductility >= T(1), "relDuctility", m.rel_ductility,
@@ -441,9 +444,10 @@ private:
                    "(0, inf) with epsCrackOnset * relDuctility and its inverse finite");
     check::non_negative("equivStrainShearContrib", m.equiv_strain_shear_contrib, "[0, inf)");
     check::finite("isoPrestress", m.iso_prestress);
-    check::positive("density", m.density, "(0, inf) kg/m^3");
-    check::require(std::isfinite(m.young * m.poisson) && m.young * m.poisson > T(0), "poisson", m.poisson,
-                   "(0, inf) with young * poisson finite");
+    range::density("density", m.density);
+    // the bond's shear modulus young * poisson (ks = poisson kn) is a derived modulus
+    check::require(std::isfinite(m.young * m.poisson) && m.young * m.poisson >= T(1e2) && m.young * m.poisson <= T(1e15),
+                   "poisson", m.poisson, "(0, inf) with young * poisson (the shear modulus) in [1e2, 1e15] Pa");
   }
   static void validate(const CpmLawOptions<T>& o) {
     check::non_negative("omegaThreshold", o.omega_threshold, "[0, inf)");

@@ -34,7 +34,7 @@
 // step is the growth of int_0^lambda_max t - lambda_max t/2 times the energy scale of the step's
 // direction: exact on proportional paths, first order in the change of direction otherwise.
 #include "icefrac/cohesive/tslc.hpp"
-#include "icefrac/core/error.hpp"
+#include "icefrac/core/range.hpp"
 #include "icefrac/core/status.hpp"
 #include "icefrac/core/tensor.hpp"
 
@@ -198,10 +198,11 @@ public:
   /// Validates the parameters (ParameterError names the field) and caches delta^F per mode.
   CohesiveLaw(const CohesiveParameters<T>& p, Curve curve, Mix mix = Mix{T(1)})
       : curve_(std::move(curve)), mix_(std::move(mix)) {
-    check::positive("T", p.normal_strength, "(0, inf) Pa");
-    check::positive("S", p.shear_strength, "(0, inf) Pa");
-    check::positive("G_I", p.G_I, "(0, inf) J/m^2");
-    check::positive("G_II", p.G_II, "(0, inf) J/m^2");
+    // physical ranges (core/range.hpp)
+    range::strength("T", p.normal_strength);
+    range::strength("S", p.shear_strength);
+    range::fracture_energy("G_I", p.G_I);
+    range::fracture_energy("G_II", p.G_II);
     check::non_negative("STFSF", p.stfsf, "[0, inf)");
     const T A = curve_.area();
     modes_ = {p.normal_strength, p.shear_strength, p.G_I, p.G_II, A, p.G_I / (A * p.normal_strength),

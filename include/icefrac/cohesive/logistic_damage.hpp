@@ -15,7 +15,7 @@
 // exponent C (t - T) = C E (delta - delta_T) / L_eqv: scaling C with L_eqv/L_ref makes damage a
 // function of the opening beyond onset alone, the same for every element size, and with it the
 // softening energy per unit crack area (crack-band argument).
-#include "icefrac/core/error.hpp"
+#include "icefrac/core/range.hpp"
 #include "icefrac/core/status.hpp"
 
 #include <cmath>
@@ -42,7 +42,7 @@ public:
   /// softening D [-] > 0 (seed 001: 1), d_max [-] in (0, 1] (seed 001: 0.99).
   LogisticDamage(T threshold, T rate, T softening = T(1), T d_max = T(0.99))
       : T_(threshold), C_(rate), D_(softening), dmax_(d_max) {
-    check::non_negative("T", threshold, "[0, inf) Pa");
+    range::strength_or_zero("T", threshold);
     check::positive("C", rate, "(0, inf) 1/Pa");
     check::positive("D", softening, "(0, inf)");
     check::require(std::isfinite(d_max) && d_max > T(0) && d_max <= T(1), "d_max", d_max, "(0, 1]");
@@ -111,7 +111,7 @@ template <class T> class CrackBandRegularization {
 public:
   /// reference_length L_ref [m] > 0: the element length the rate C was calibrated on.
   explicit CrackBandRegularization(T reference_length) : L_ref_(reference_length) {
-    check::positive("L_ref", reference_length, "(0, inf) m");
+    range::length("L_ref", reference_length);
   }
   T reference_length() const noexcept { return L_ref_; }
   T rate(T C, T L_eqv) const noexcept { return C * L_eqv / L_ref_; }
@@ -122,7 +122,7 @@ private:
 
 /// L_eqv = V^(1/3) [m]: the equivalent length of an element of volume V [m^3] > 0 (seed 001 section 3.1).
 template <class T> T equivalent_length(T volume) {
-  check::positive("volume", volume, "(0, inf) m^3");
+  check::closed("volume", volume, T(1e-27), T(1e21), "[1e-27, 1e21] m^3 (a cube of [1e-9, 1e7] m)");
   return std::cbrt(volume);
 }
 
@@ -130,7 +130,7 @@ template <class T> T equivalent_length(T volume) {
 /// (computed once per element, not per step).
 template <class T, LengthRegularization<T> R>
 LogisticDamage<T> regularized(const LogisticDamage<T>& law, const R& policy, T L_eqv) {
-  check::positive("L_eqv", L_eqv, "(0, inf) m");
+  range::length("L_eqv", L_eqv);
   return LogisticDamage<T>(law.threshold(), policy.rate(law.rate(), L_eqv), law.softening(), law.d_max());
 }
 

@@ -8,7 +8,7 @@
 //   E_r = 2040 instead of the table's 2054); E_r and K_Icr scaled by (1 - sqrt(eta)); but
 //   G_I = K_I^2/E_ice of the *level* ice (not porosity-scaled, no (1 - nu^2)), G_II = G_I/(1 - nu^2),
 //   and E_eff = E_r (1 - nu^2) (the text's 5/6 E gives 1712, not 1864).
-#include "icefrac/core/error.hpp"
+#include "icefrac/core/range.hpp"
 
 #include <cmath>
 
@@ -17,9 +17,9 @@ namespace icefrac {
 /// eta = 1 - rho_r/rho_pure [-]: porosity of rubble of bulk density rho_r [kg/m^3] made of ice of
 /// density rho_pure [kg/m^3] (seed 001 section 3.2: 700 and 917 give 0.2366). 0 < rho_r <= rho_pure.
 template <class T> T porosity_from_densities(T rho_rubble, T rho_pure) {
-  check::positive("rho_pure", rho_pure, "(0, inf) kg/m^3");
-  check::require(std::isfinite(rho_rubble) && rho_rubble > T(0) && rho_rubble <= rho_pure, "rho_rubble", rho_rubble,
-                 "(0, rho_pure] kg/m^3");
+  range::density("rho_pure", rho_pure);
+  range::density("rho_rubble", rho_rubble);
+  check::require(rho_rubble <= rho_pure, "rho_rubble", rho_rubble, "[1, rho_pure] kg/m^3");
   return T(1) - rho_rubble / rho_pure;
 }
 
@@ -31,21 +31,21 @@ template <class T> T porosity_factor(T eta) {
 
 /// E_r = E_ice (1 - sqrt(eta)) [Pa], seed 001 eq 14. E_ice [Pa] > 0, eta [-] in [0, 1).
 template <class T> T rubble_modulus(T E_ice, T eta) { // seed 001 eq 14
-  check::positive("E_ice", E_ice, "(0, inf) Pa");
+  range::modulus("E_ice", E_ice);
   return E_ice * porosity_factor(eta);
 }
 
 /// K_Icr = K_I (1 - sqrt(eta)) [Pa sqrt(m)], seed 001 eq 16. K_I [Pa sqrt(m)] > 0.
 template <class T> T rubble_toughness(T K_I, T eta) { // seed 001 eq 16
-  check::positive("K_I", K_I, "(0, inf) Pa sqrt(m)");
+  range::toughness("K_I", K_I);
   return K_I * porosity_factor(eta);
 }
 
 /// G = (1 - nu^2) K^2 / E [J/m^2], seed 001 eq 15 (plane-strain Irwin relation).
 /// K [Pa sqrt(m)] > 0, E [Pa] > 0, nu [-] in [0, 0.5).
 template <class T> T fracture_energy(T K, T E, T nu) { // seed 001 eq 15
-  check::positive("K", K, "(0, inf) Pa sqrt(m)");
-  check::positive("E", E, "(0, inf) Pa");
+  range::toughness("K", K);
+  range::modulus("E", E);
   check::half_open("nu", nu, T(0), T(0.5), "[0, 0.5)");
   return (T(1) - nu * nu) * K * K / E;
 }
@@ -60,8 +60,8 @@ template <class T> struct FractureEnergies {
 /// comment): G_I = K_I^2/E_ice of the level ice and G_II = G_I/(1 - nu^2). K_I [Pa sqrt(m)] > 0,
 /// E_ice [Pa] > 0, nu [-] in [0, 0.5). Scale both by L_z/L_x for a face normal to z (Table 9).
 template <class T> FractureEnergies<T> table9_fracture_energies(T K_I, T E_ice, T nu) {
-  check::positive("K_I", K_I, "(0, inf) Pa sqrt(m)");
-  check::positive("E_ice", E_ice, "(0, inf) Pa");
+  range::toughness("K_I", K_I);
+  range::modulus("E_ice", E_ice);
   check::half_open("nu", nu, T(0), T(0.5), "[0, 0.5)");
   const T G_I = K_I * K_I / E_ice;
   return {G_I, G_I / (T(1) - nu * nu)};
@@ -69,21 +69,21 @@ template <class T> FractureEnergies<T> table9_fracture_energies(T K_I, T E_ice, 
 
 /// G_r = (1 - sqrt(eta)) G_ice [J/m^2], seed 001 eq 17: eq 15 with eq 14 and 16 substituted.
 template <class T> T rubble_fracture_energy(T G_ice, T eta) { // seed 001 eq 17
-  check::positive("G_ice", G_ice, "(0, inf) J/m^2");
+  range::fracture_energy("G_ice", G_ice);
   return G_ice * porosity_factor(eta);
 }
 
 /// E_eff = E_r (1 - nu^2) [Pa]: the cohesive-element modulus seed 001 Table 9 lists (1869 for its
 /// 1864; the text's "5/6 E" does not reproduce it, see effective_modulus_five_sixths).
 template <class T> T effective_modulus(T E_r, T nu) {
-  check::positive("E_r", E_r, "(0, inf) Pa");
+  range::modulus("E_r", E_r);
   check::half_open("nu", nu, T(0), T(0.5), "[0, 0.5)");
   return E_r * (T(1) - nu * nu);
 }
 
 /// E_eff = 5/6 E [Pa], as seed 001 section 3.1 states it (Table 9 did not use it).
 template <class T> T effective_modulus_five_sixths(T E) {
-  check::positive("E", E, "(0, inf) Pa");
+  range::modulus("E", E);
   return E * T(5) / T(6);
 }
 

@@ -34,7 +34,7 @@
 // hydrostatic state and a deterministic orthonormal pair inside a repeated eigenspace (the
 // uniaxial compression and tension states are of this kind: their planes form a cone).
 // NaN or Inf input gives mode none, margins 0, the fallback plane, Status::non_finite_input.
-#include "icefrac/core/error.hpp"
+#include "icefrac/core/range.hpp"
 #include "icefrac/core/invariants.hpp"
 #include "icefrac/core/status.hpp"
 #include "icefrac/fracture/strength.hpp"
@@ -117,12 +117,13 @@ template <class T> class FragmentationCriterion {
 public:
   using scalar_type = T;
 
-  /// c [Pa] cohesion > 0; phi [rad] friction angle in [0, pi/2); sigma_T [Pa] tensile
-  /// strength > 0 (the reference value; a size-dependent one can be passed to each check).
+  /// c [Pa] cohesion in [1e-3, 1e11] Pa; phi [rad] friction angle in [0, pi/2); sigma_T [Pa]
+  /// tensile strength in [1e-3, 1e11] Pa (the reference value; a size-dependent one can be passed
+  /// to each check). Ranges: core/range.hpp.
   static FragmentationCriterion make(T c, T phi, T sigma_T) {
-    check::positive("c", c, "(0, inf) Pa");
-    check::half_open("phi", phi, T(0), pi<T> / T(2), "[0, pi/2) rad");
-    check::positive("sigma_T", sigma_T, "(0, inf) Pa");
+    range::strength("c", c);
+    range::friction_angle("phi", phi);
+    range::strength("sigma_T", sigma_T);
     return FragmentationCriterion(c, phi, sigma_T);
   }
 

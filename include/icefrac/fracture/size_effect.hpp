@@ -8,7 +8,7 @@
 // at d -> 0 (the power law) is held at its value at a cap size. NaN or negative sizes are not
 // sizes: the laws map them to their d -> 0 value (finite), and SizeDependentStrength reports
 // Status::non_finite_input for NaN/Inf and never lets such an element split.
-#include "icefrac/core/error.hpp"
+#include "icefrac/core/range.hpp"
 #include "icefrac/core/status.hpp"
 
 #include <cmath>
@@ -27,9 +27,9 @@ concept TensileSizeLaw = requires(const L& law, typename L::scalar_type d) {
 template <class T> class ConstantStrength {
 public:
   using scalar_type = T;
-  /// sigma_T [Pa] > 0.
+  /// sigma_T [Pa] in [1e-3, 1e11] Pa (core/range.hpp).
   static ConstantStrength make(T sigma_T) {
-    check::positive("sigma_T", sigma_T, "(0, inf) Pa");
+    range::strength("sigma_T", sigma_T);
     return ConstantStrength(sigma_T);
   }
   T strength(T) const noexcept { return sigma_T_; }
@@ -44,13 +44,14 @@ private:
 template <class T> class PowerLawStrength {
 public:
   using scalar_type = T;
-  /// sigma_ref [Pa] > 0 strength at d_ref [m] > 0; m [-] >= 0 exponent (0: no size effect);
-  /// d_cap [m] > 0 size below which the strength stops growing.
+  /// sigma_ref [Pa] strength in [1e-3, 1e11] Pa at d_ref [m] in [1e-9, 1e7] m; m [-] exponent in
+  /// [0, 10] (0: no size effect; ice's measured ones are below 1); d_cap [m] in [1e-9, 1e7] m size
+  /// below which the strength stops growing.
   static PowerLawStrength make(T sigma_ref, T d_ref, T m, T d_cap) {
-    check::positive("sigma_ref", sigma_ref, "(0, inf) Pa");
-    check::positive("d_ref", d_ref, "(0, inf) m");
-    check::non_negative("m", m, "[0, inf)");
-    check::positive("d_cap", d_cap, "(0, inf) m");
+    range::strength("sigma_ref", sigma_ref);
+    range::length("d_ref", d_ref);
+    check::closed("m", m, T(0), T(10), "[0, 10]");
+    range::length("d_cap", d_cap);
     const PowerLawStrength law(sigma_ref, d_ref, m, d_cap);
     check::require(std::isfinite(law.strength(d_cap)), "d_cap", d_cap, "sizes where sigma_ref (d_cap/d_ref)^-m is finite");
     return law;
@@ -74,10 +75,11 @@ private:
 template <class T> class BazantStrength {
 public:
   using scalar_type = T;
-  /// sigma_ref [Pa] > 0 strength at d -> 0; d_0 [m] > 0 transitional size.
+  /// sigma_ref [Pa] strength at d -> 0 in [1e-3, 1e11] Pa; d_0 [m] transitional size in
+  /// [1e-9, 1e7] m (core/range.hpp).
   static BazantStrength make(T sigma_ref, T d_0) {
-    check::positive("sigma_ref", sigma_ref, "(0, inf) Pa");
-    check::positive("d_0", d_0, "(0, inf) m");
+    range::strength("sigma_ref", sigma_ref);
+    range::length("d_0", d_0);
     return BazantStrength(sigma_ref, d_0);
   }
   T strength(T d) const noexcept {
@@ -104,9 +106,9 @@ public:
   using scalar_type = typename Law::scalar_type;
   using T = scalar_type;
 
-  /// d_min [m] >= 0 minimum fragment size.
+  /// d_min [m] minimum fragment size in [0, 1e7] m.
   static SizeDependentStrength make(Law law, T d_min) {
-    check::non_negative("d_min", d_min, "[0, inf) m");
+    check::closed("d_min", d_min, T(0), T(1e7), "[0, 1e7] m");
     return SizeDependentStrength(law, d_min);
   }
 

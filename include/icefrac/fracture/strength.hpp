@@ -3,7 +3,7 @@
 // and the inverse (c, phi from the compressive and tensile strengths), for calibration.
 // Strengths are positive magnitudes [Pa] whatever the sign convention of the stresses.
 #include "icefrac/core/angle.hpp"
-#include "icefrac/core/error.hpp"
+#include "icefrac/core/range.hpp"
 
 #include <cmath>
 
@@ -43,19 +43,19 @@ template <class T> class MohrCoulombStrength {
 public:
   using scalar_type = T;
 
-  /// c [Pa] cohesion > 0, phi [rad] friction angle in [0, pi/2).
+  /// c [Pa] cohesion in [1e-3, 1e11] Pa, phi [rad] friction angle in [0, pi/2) (core/range.hpp).
   static MohrCoulombStrength from_cohesion_friction(T c, T phi) {
-    check::positive("c", c, "(0, inf) Pa");
-    check::half_open("phi", phi, T(0), pi<T> / T(2), "[0, pi/2) rad");
+    range::strength("c", c);
+    range::friction_angle("phi", phi);
     return MohrCoulombStrength(c, phi);
   }
 
   /// The inverse of seed 001 eq 7: C_x T_x = 4c^2 and (C_x - T_x)/(C_x + T_x) = sin phi.
-  /// compressive [Pa] > 0, tensile [Pa] in (0, compressive].
+  /// compressive [Pa] in [1e-3, 1e11] Pa, tensile [Pa] in [1e-3, compressive].
   static MohrCoulombStrength from_compressive_tensile(T compressive, T tensile) {
-    check::positive("compressive", compressive, "(0, inf) Pa");
-    check::require(std::isfinite(tensile) && tensile > T(0) && tensile <= compressive, "tensile", tensile,
-                   "(0, compressive] Pa");
+    range::strength("compressive", compressive);
+    range::strength("tensile", tensile);
+    check::require(tensile <= compressive, "tensile", tensile, "[1e-3, compressive] Pa");
     const T c = std::sqrt(compressive * tensile) / T(2);
     const T phi = std::asin((compressive - tensile) / (compressive + tensile));
     return MohrCoulombStrength(c, phi);

@@ -12,7 +12,7 @@
 // element's height below it, a bottom-face node the lower half above it, so that the 8 nodes
 // together carry exactly the buoyancy of the element. Drag acts once the part touches the water
 // (its bottom face is wetted), with C_D = 1.05, the drag coefficient of a cube (seed 001).
-#include "icefrac/core/error.hpp"
+#include "icefrac/core/range.hpp"
 #include "icefrac/core/status.hpp"
 
 #include <cmath>
@@ -35,15 +35,16 @@ template <class T> class BuoyancyDrag {
 public:
   using scalar_type = T;
 
-  /// rho_water [kg/m^3] > 0 (seed 001: 1005), rho_element [kg/m^3] > 0 (rubble 700),
-  /// drag_coefficient C_D [-] >= 0 (1.05), gravity g [m/s^2] > 0, waterline z_w [m] (finite).
+  /// rho_water [kg/m^3] (seed 001: 1005), rho_element [kg/m^3] (rubble 700), both in [1, 1e5];
+  /// drag_coefficient C_D [-] in [0, 100] (1.05); gravity g [m/s^2] in [1e-3, 1e3] (a small moon
+  /// to a centrifuge); waterline z_w [m] in [-1e7, 1e7]. Ranges: core/range.hpp.
   BuoyancyDrag(T rho_water, T rho_element, T drag_coefficient = T(1.05), T gravity = T(9.81), T waterline = T(0))
       : rho_w_(rho_water), rho_e_(rho_element), C_D_(drag_coefficient), g_(gravity), z_w_(waterline) {
-    check::positive("rho_water", rho_water, "(0, inf) kg/m^3");
-    check::positive("rho_element", rho_element, "(0, inf) kg/m^3");
-    check::non_negative("C_D", drag_coefficient, "[0, inf)");
-    check::positive("g", gravity, "(0, inf) m/s^2");
-    check::finite("waterline", waterline);
+    range::density("rho_water", rho_water);
+    range::density("rho_element", rho_element);
+    check::closed("C_D", drag_coefficient, T(0), T(100), "[0, 100]");
+    check::closed("g", gravity, T(1e-3), T(1e3), "[1e-3, 1e3] m/s^2");
+    check::closed("waterline", waterline, T(-1e7), T(1e7), "[-1e7, 1e7] m");
   }
 
   T water_density() const noexcept { return rho_w_; }   ///< [kg/m^3]

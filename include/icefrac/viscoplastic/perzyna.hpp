@@ -6,7 +6,7 @@
 // For a sharp (multi-plane) F = max_i f_i, dG/dsigma is taken in the subdifferential at edges;
 // the implicit integrator finds the element backward Euler selects (see integrators.hpp).
 // RateIndependent<Y> is the limit gamma dt -> infinity (the classical return mapping).
-#include "icefrac/core/error.hpp"
+#include "icefrac/core/range.hpp"
 #include "icefrac/material/concepts.hpp"
 
 #include <cmath>
@@ -26,8 +26,8 @@ template <class T> class NormalizedPowerLaw {
 public:
   using scalar_type = T;
   NormalizedPowerLaw(T F0, T N) : F0_(F0), N_(N) {
-    check::positive("F0", F0, "(0, inf) Pa");
-    check::require(std::isfinite(N) && N >= T(1), "N", N, "[1, inf)");
+    range::strength("F0", F0);
+    check::closed("N", N, T(1), T(100), "[1, 100]"); // (F/F0)^N: beyond 100 a factor 2 is 1e30
   }
   T operator()(T F) const noexcept { return F > T(0) ? F0_ * std::pow(F / F0_, N_) : T(0); }
   T derivative(T F) const noexcept { return F > T(0) ? N_ * std::pow(F / F0_, N_ - T(1)) : (N_ == T(1) ? T(1) : T(0)); }
@@ -56,7 +56,9 @@ public:
   /// gamma [1/(Pa s)] fluidity >= 0 (0: no viscoplastic flow at all). SI like every icefrac
   /// parameter; tables that print gamma in 1/(MPa s) convert with fluidity_from_per_MPa_s().
   Perzyna(Y yield, T gamma, Flow flow = {}) : yield_(yield), flow_(flow), gamma_(gamma) {
-    check::non_negative("gamma", gamma, "[0, inf) 1/(Pa s)");
+    // up to 1e6 1/(Pa s): with G >= 1e2 Pa the relaxation time 1/(gamma G) is >= 1e-8 s;
+    // ice's fluidities are about 1e-9 (seed 000)
+    check::closed("gamma", gamma, T(0), T(1e6), "[0, 1e6] 1/(Pa s)");
   }
 
   const Y& yield() const noexcept { return yield_; }

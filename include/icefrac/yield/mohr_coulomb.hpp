@@ -19,7 +19,7 @@
 // A dilation angle psi <= phi gives the non-associated potential G (phi replaced by psi); for the
 // rounded surface G's apex term is chosen so that the apices of F and G coincide (as TFEL does).
 #include "icefrac/core/angle.hpp"
-#include "icefrac/core/error.hpp"
+#include "icefrac/core/range.hpp"
 #include "icefrac/core/invariants.hpp"
 #include "icefrac/core/eigen_derivatives.hpp"
 #include "icefrac/material/concepts.hpp"
@@ -177,8 +177,8 @@ template <class T> struct RoundedChain {
 template <class T> class MohrCoulombParameters {
 public:
   MohrCoulombParameters(T c, T phi, T psi) {
-    check::non_negative("c", c, "[0, inf) Pa");
-    check::half_open("phi", phi, T(0), pi<T> / T(2), "[0, pi/2) rad");
+    range::strength_or_zero("c", c); // physical ranges: core/range.hpp
+    range::friction_angle("phi", phi);
     check::closed("psi", psi, T(0), phi, "[0, phi] rad");
     c_ = c;
     phi_ = phi;

@@ -4,7 +4,7 @@
 // tension positive, and its composition with a shear surface, F = max(F_shear, F_T).
 // Not to be confused with apex rounding (MFront's "tension cut-off parameter"), which is the
 // Rounding::apex of the AbboSloan Mohr-Coulomb policy.
-#include "icefrac/core/error.hpp"
+#include "icefrac/core/range.hpp"
 #include "icefrac/core/eigen_derivatives.hpp"
 #include "icefrac/core/invariants.hpp"
 #include "icefrac/material/concepts.hpp"
@@ -20,7 +20,7 @@ template <class T> class TensionCutoff {
 public:
   using scalar_type = T;
   /// sigma_T [Pa] tensile strength >= 0.
-  explicit TensionCutoff(T sigma_T) : sigma_T_(sigma_T) { check::non_negative("sigma_T", sigma_T, "[0, inf) Pa"); }
+  explicit TensionCutoff(T sigma_T) : sigma_T_(sigma_T) { range::strength_or_zero("sigma_T", sigma_T); }
 
   T cutoff_stress() const noexcept { return sigma_T_; } ///< sigma_T [Pa]
   T value(const Sym6<T>& sigma) const noexcept { return principal_values(sigma)[0] - sigma_T_; }
