@@ -37,6 +37,7 @@ for h in "${harnesses[@]}"; do
   mkdir -p "$work" "$findings"
   cp tests/fuzz/corpus/"$h"/* "$work"/ 2>/dev/null || true
   log=build/fuzz/$h.log
+  t0=$(date +%s)
   if UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 build/fuzz/tests/fuzz/icefrac-fuzz-"$h" "$work" \
       -seed="${FUZZ_SEED:-1}" -max_total_time="$seconds" -print_final_stats=1 -artifact_prefix="$findings/" -max_len=512 >"$log" 2>&1; then
     result=clean
@@ -44,8 +45,11 @@ for h in "${harnesses[@]}"; do
     result=FINDING
     status=1
   fi
+  elapsed=$(( $(date +%s) - t0 ))
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo '?')
-  echo "fuzz: $h: $runs executions in ${seconds} s, $result"
+  # libFuzzer stops at its first finding, so this is 0 or 1 per run
+  found=$(find "$findings" -type f | wc -l)
+  echo "fuzz: $h: $runs executions, $elapsed s, $found findings ($result)"
   if [ "$result" != clean ]; then
     grep -m3 -E 'contract broken|ERROR: |runtime error' "$log" || tail -5 "$log"
     ls "$findings"
