@@ -93,7 +93,8 @@ public:
   /// velocity [m/s] and angular velocity [rad/s] of particle 2 with respect to 1; dt [s].
   /// The shear force and bending moment kept from earlier steps are first turned into the plane
   /// normal to the current n (projection, magnitude kept), so a rigid rotation of the pair does not
-  /// change them. NaN/Inf in the inputs or state: Status::non_finite_input, state unchanged.
+  /// change them. NaN/Inf in the inputs or state: Status::non_finite_input, state unchanged; finite
+  /// inputs whose forces or stresses overflow: Status::out_of_range, state unchanged.
   BeamResult<T> update(const BeamState<T>& s, const Vec3<T>& n, const Vec3<T>& v, const Vec3<T>& w, T dt) const noexcept {
     BeamResult<T> r;
     BeamState<T>& o = r.state;
@@ -107,10 +108,12 @@ public:
     r.tau_max = max_shear_stress(o);
     const T check = r.sigma_max + r.tau_max + o.normal_force + o.twisting_moment + o.shear_force.sum() +
                     o.bending_moment.sum();
-    if (!(check - check == T(0))) {
+    if (!(check - check == T(0))) { // off the hot path: tell a bad input from an overflow
+      const bool finite_in = std::isfinite(s.normal_force) && std::isfinite(s.twisting_moment) && s.shear_force.allFinite() &&
+                             s.bending_moment.allFinite() && n.allFinite() && v.allFinite() && w.allFinite() && std::isfinite(dt);
       r.state = s;
       r.sigma_max = r.tau_max = T(0);
-      r.status = Status::non_finite_input;
+      r.status = finite_in ? Status::out_of_range : Status::non_finite_input;
       return r;
     }
     r.broken = r.sigma_max > sigma_c_ || r.tau_max > tau_c_;

@@ -83,6 +83,7 @@ public:
   /// is more than before, and the damaged traction is (1 - d) t, seed 001 eq 12.
   LogisticDamageResult<T> update(const LogisticDamageState<T>& s, T t) const noexcept { // seed 001 eq 12
     if (!std::isfinite(t) || !std::isfinite(s.damage)) return {s, T(0), Status::non_finite_input};
+    if (!(s.damage >= T(0) && s.damage <= T(1))) return {s, T(0), Status::out_of_range}; // not a damage
     const T d_new = damage(t);
     const T d = d_new > s.damage ? d_new : s.damage;
     return {{d}, (T(1) - d) * t, Status::ok};

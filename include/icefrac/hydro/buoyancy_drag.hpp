@@ -76,6 +76,11 @@ public:
     r.drag = r.submerged > T(0) ? -T(0.5) * rho_w_ * C_D_ * footprint * std::abs(vz) * vz : T(0); // seed 001 eq 19
     r.gravity = -rho_e_ * g_ * volume;
     r.total = r.buoyancy + r.drag + r.gravity; // seed 001 eq 20
+    if (!(std::isfinite(r.total) && std::isfinite(r.buoyancy) && std::isfinite(r.drag) && std::isfinite(r.gravity))) {
+      r = HydroForce<T>{}; // a volume or speed whose forces overflow: nothing, said so
+      r.status = Status::out_of_range;
+      return r;
+    }
     if (!(height > T(0))) r.status = Status::degenerate;
     return r;
   }
