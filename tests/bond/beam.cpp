@@ -191,6 +191,15 @@ TEMPLATE_TEST_CASE("beam: NaN or Inf input keeps the state; bad parameters are n
     CHECK(r.status == Status::non_finite_input);
     CHECK(r.state.normal_force == s.normal_force);
   }
+  // finite but overflowing: a normal force near max over a beam section well below 1 m^2 gives an
+  // infinite stress; the step is refused as out of range, not as a bad input, and the state kept
+  BeamState<T> huge;
+  huge.normal_force = std::numeric_limits<T>::max();
+  REQUIRE(b.area() < T(0.5));
+  const auto o = b.update(huge, n, Vec3<T>::Zero(), Vec3<T>::Zero(), T(1e-6));
+  CHECK(o.status == Status::out_of_range);
+  CHECK(o.state.normal_force == huge.normal_force);
+  CHECK(o.sigma_max == T(0));
   const auto expect = [](auto make, const std::string& name) {
     try {
       (void)make();
@@ -207,5 +216,9 @@ TEMPLATE_TEST_CASE("beam: NaN or Inf input keeps the state; bad parameters are n
   expect([] { return BeamBond<T>::make(T(1e-3), T(1), T(1), T(1), std::numeric_limits<T>::quiet_NaN()); },
          "shear_strength");
   expect([] { return BeamBond<T>::from_moduli(T(1e-3), T(0), T(1e9), T(1e9), T(1), T(1)); }, "length");
+  // physical ranges (core/range.hpp): finite but absurd values are refused too
+  expect([] { return BeamBond<T>::make(T(1e30), T(1), T(1), T(1), T(1)); }, "bond_radius");
+  expect([] { return BeamBond<T>::make(T(1e-3), T(1e30), T(1), T(1), T(1)); }, "normal_stiffness");
+  expect([] { return BeamBond<T>::from_moduli(T(1e-3), T(1), T(1e20), T(1e9), T(1), T(1)); }, "young");
   CHECK_NOTHROW(BeamBond<T>::make(T(1e-3), T(1), T(1), std::numeric_limits<T>::infinity(), T(1)));
 }

@@ -136,3 +136,20 @@ TEMPLATE_TEST_CASE("logistic damage rejects bad parameters naming them", "[cohes
   const LogisticDamage<T> law(T(1e5), T(1e-4));
   CHECK(name_of([&] { regularized(law, NoRegularization{}, T(0)); }) == "L_eqv");
 }
+
+TEMPLATE_TEST_CASE("logistic damage: a state outside [0, 1] is refused and kept", "[cohesive][logistic][extremes]", float,
+                   double) {
+  using T = TestType;
+  const LogisticDamage<T> law(T(0.034e6), T(1e-4), T(2), T(0.99));
+  for (T bad : {T(-0.5), T(1.5)}) {
+    const auto r = law.update(LogisticDamageState<T>{bad}, T(1e5));
+    CHECK(r.status == Status::out_of_range);
+    CHECK(r.state.damage == bad);
+    CHECK(r.traction == T(0));
+  }
+  // the bounds themselves are damages: 1 is a fully broken element, traction (1 - 1) t = 0
+  const auto full = law.update(LogisticDamageState<T>{T(1)}, T(1e5));
+  CHECK(full.status == Status::ok);
+  CHECK(full.traction == T(0));
+  test::require_parameter_error([] { LogisticDamage<T>(T(1e30), T(1e-4)); }, "T");
+}

@@ -165,3 +165,18 @@ TEMPLATE_TEST_CASE("hydro: non-finite input and bad parameters", "[hydro][errors
   CHECK(name_of([] { BuoyancyDrag<T>(T(1005), T(700), T(1.05), T(0)); }) == "g");
   CHECK(name_of([&] { BuoyancyDrag<T>(T(1005), T(700), T(1.05), T(9.81), nan); }) == "waterline");
 }
+
+TEMPLATE_TEST_CASE("buoyancy: overflowing forces are refused, absurd parameters named", "[hydro][extremes]", float, double) {
+  using T = TestType;
+  const BuoyancyDrag<T> water{T(rho_w), T(rho_r)};
+  // a finite volume near max: rho_w g V overflows, so nothing is returned and the status says why
+  const HydroForce<T> r = water.column(T(-1), T(0.5), std::numeric_limits<T>::max(), T(1), T(0));
+  CHECK(r.status == Status::out_of_range);
+  CHECK(r.total == T(0));
+  CHECK(r.buoyancy == T(0));
+  // core/range.hpp: densities [1, 1e5] kg/m^3, C_D [0, 100], g [1e-3, 1e3] m/s^2
+  test::require_parameter_error([] { BuoyancyDrag<T>(T(1e30), T(rho_r)); }, "rho_water");
+  test::require_parameter_error([] { BuoyancyDrag<T>(T(rho_w), T(1e-30)); }, "rho_element");
+  test::require_parameter_error([] { BuoyancyDrag<T>(T(rho_w), T(rho_r), T(1e6)); }, "C_D");
+  test::require_parameter_error([] { BuoyancyDrag<T>(T(rho_w), T(rho_r), T(1), T(1e20)); }, "g");
+}
