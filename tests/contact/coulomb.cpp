@@ -210,3 +210,20 @@ TEMPLATE_TEST_CASE("a user's own friction law plugs into the Coulomb slot", "[co
   CHECK(r.sliding);
   CHECK(r.force.norm() == Approx(T(30)).epsilon(16 * eps<T>));
 }
+
+TEMPLATE_TEST_CASE("the Coulomb limit holds when the trial force's squares underflow", "[contact][coulomb][extremes]", float,
+                   double) {
+  using T = TestType;
+  // a spring of sqrt(min)/16 per component: its squared norm underflows to 0, so a plain norm said
+  // |F_trial| = 0 <= mu F_n = 0 and the step stuck with a non-zero force against no normal force
+  const T tiny = std::sqrt(std::numeric_limits<T>::min()) / T(16);
+  TangentialSpring<T, 3> s;
+  s.displacement << tiny, -tiny, tiny;
+  const auto c = ice_ice<T>();
+  const auto r = c.update(s, TangentVector<T, 3>::Zero(), T(0), T(1), T(1e-3));
+  REQUIRE(r.status == Status::ok);
+  // no normal force, so the limit is 0: the spring is released and no force remains
+  CHECK(r.sliding);
+  CHECK(r.force.cwiseAbs().maxCoeff() == T(0));
+  CHECK(r.spring.displacement.cwiseAbs().maxCoeff() == T(0));
+}
