@@ -38,7 +38,7 @@ TEMPLATE_TEST_CASE("seed 001 eq 14-17: the scalings agree with each other and wi
   CHECK(porosity_from_densities(T(917), T(917)) == T(0));
   const auto fromrho = RubbleProperties<T>::from_densities(E, K, nu, T(700), T(917));
   CHECK(fromrho.porosity == Approx(porosity_from_densities(T(700), T(917))).epsilon(eps<T>));
-  CHECK(effective_modulus_five_sixths(T(6e9)) == Approx(5e9).epsilon(eps<T>)); // was 6 Pa, below any solid
+  CHECK(effective_modulus_five_sixths(T(6e3)) == Approx(5e3).epsilon(eps<T>)); // was 6 Pa, below any solid
 }
 
 TEMPLATE_TEST_CASE("porosity relations reject bad input naming the parameter", "[cohesive][porosity][errors]", float,
