@@ -45,9 +45,22 @@ namespace detail {
 /// representable from the smallest denormal to max/64 in float as in double. Below about
 /// min/4 (a deviator of denormals: tiny shears on no mean stress) 1/scale overflows to inf and
 /// would turn the scaled deviator into inf and NaN, so there each entry is divided instead.
+///
+/// A large mean with a much smaller deviator can leave m - tr(m)/3 with a rounding "mean" of its
+/// own: (d, d, d) from a hydrostatic 1e-71 Pa, far above shears of 1e-225 Pa. Scaled by that d the
+/// true deviator's J2 underflows in J2^(3/2) and sin 3 theta became 0/0. Such a deviator is not
+/// traceless (|tr s| is near 3 max|s_ii| instead of a few eps of it), and then its normal part is
+/// rebuilt from differences, ((m0 - m1) + (m0 - m2)) / 3, which are exact for equal components.
 template <class T> Sym6<T> scaled_deviator(const Sym6<T>& m, T& scale) noexcept {
   Sym6<T> s = deviator(m);
   scale = s.cwiseAbs().maxCoeff();
+  if (std::abs(s[0] + s[1] + s[2]) > T(0.5) * scale) { // rare: off the hot path
+    const T a = m[0] - m[1], b = m[1] - m[2], c = m[2] - m[0];
+    s[0] = (a - c) / T(3);
+    s[1] = (b - a) / T(3);
+    s[2] = (c - b) / T(3);
+    scale = s.cwiseAbs().maxCoeff();
+  }
   if (scale >= std::numeric_limits<T>::min()) s *= T(1) / scale;
   else if (scale > T(0)) s /= scale; // rare: off the hot path
   return s;
