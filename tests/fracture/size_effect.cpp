@@ -115,7 +115,9 @@ TEMPLATE_TEST_CASE("bad size-law parameters name themselves", "[size_effect][err
   names([&] { PowerLawStrength<T>::make(T(1), T(1), nan, T(1e-3)); }, "m");
   names([&] { PowerLawStrength<T>::make(T(1), T(1), inf, T(1e-3)); }, "m");
   names([&] { PowerLawStrength<T>::make(T(1), T(1), T(0.5), T(0)); }, "d_cap");
-  names([&] { PowerLawStrength<T>::make(T(1e6), T(1), T(40), T(1e-30)); }, "d_cap"); // overflows
+  names([&] { PowerLawStrength<T>::make(T(1e6), T(1), T(40), T(1e-3)); }, "m"); // beyond [0, 10]
+  // 1e6 (1e-9)^-10 = 1e96 Pa: past the strength range (and float's max) at the cap
+  names([&] { PowerLawStrength<T>::make(T(1e6), T(1), T(10), T(1e-9)); }, "d_cap");
   names([&] { BazantStrength<T>::make(T(1), T(-1)); }, "d_0");
   names([&] { BazantStrength<T>::make(inf, T(1)); }, "sigma_ref");
   names([&] { SizeDependentStrength<ConstantStrength<T>>::make(ConstantStrength<T>::make(T(1)), T(-1)); }, "d_min");

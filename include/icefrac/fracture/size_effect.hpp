@@ -53,7 +53,9 @@ public:
     check::closed("m", m, T(0), T(10), "[0, 10]");
     range::length("d_cap", d_cap);
     const PowerLawStrength law(sigma_ref, d_ref, m, d_cap);
-    check::require(std::isfinite(law.strength(d_cap)), "d_cap", d_cap, "sizes where sigma_ref (d_cap/d_ref)^-m is finite");
+    // the largest strength the law gives is a strength too (core/range.hpp)
+    const T top = law.strength(d_cap);
+    check::require(top >= T(1e-3) && top <= T(1e11), "d_cap", d_cap, "sizes where sigma_ref (d_cap/d_ref)^-m is in [1e-3, 1e11] Pa");
     return law;
   }
   T strength(T d) const noexcept {
