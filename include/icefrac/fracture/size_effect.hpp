@@ -55,7 +55,8 @@ public:
     const PowerLawStrength law(sigma_ref, d_ref, m, d_cap);
     // the largest strength the law gives is a strength too (core/range.hpp)
     const T top = law.strength(d_cap);
-    check::require(top >= T(1e-3) && top <= T(1e11), "d_cap", d_cap, "sizes where sigma_ref (d_cap/d_ref)^-m is in [1e-3, 1e11] Pa");
+    check::require(top >= T(1e-3) && top <= T(1e11), "d_cap", d_cap,
+                   "sizes where sigma_ref (d_cap/d_ref)^-m is in [1e-3, 1e11] Pa");
     return law;
   }
   T strength(T d) const noexcept {
