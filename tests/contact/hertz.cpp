@@ -137,3 +137,22 @@ TEMPLATE_TEST_CASE("bad normal-model parameters name themselves", "[hertz][error
   names([&] { LinearNormal<T>::make(T(-5)); }, "k_n");
   names([&] { LinearNormal<T>::make(T(1e25)); }, "k_n");
 }
+
+TEMPLATE_TEST_CASE("normal models refuse forces the scalar cannot hold", "[hertz][extremes]", float, double) {
+  using T = TestType;
+  // finite overlaps and radii far beyond any contact's: F = 4/3 E* sqrt(R delta) delta overflows,
+  // so the response is zero with out_of_range, never an infinite force with ok
+  const T big = std::numeric_limits<T>::max() / T(4);
+  const auto h = HertzNormal<T>::make(T(1e9));
+  const auto rh = h.response(big, big);
+  CHECK(rh.status == Status::out_of_range);
+  CHECK(rh.force == T(0));
+  const auto rl = LinearNormal<T>::make(T(1e7)).response(big, T(1));
+  CHECK(rl.status == Status::out_of_range);
+  CHECK(rl.energy == T(0));
+  const auto rline = HertzLineNormal<T>::make(T(1e9), T(1)).response(big, T(1));
+  CHECK(rline.status == Status::out_of_range);
+  // the largest overlap whose energy still fits is answered: sqrt(max / k) gives k delta^2 / 2 < max
+  const T fits = std::sqrt(std::numeric_limits<T>::max() / T(1e7)) / T(2);
+  CHECK(LinearNormal<T>::make(T(1e7)).response(fits, T(1)).status == Status::ok);
+}
