@@ -38,7 +38,7 @@ public:
   NormalResponse<T> response(T delta, T R) const noexcept {
     if (!(delta > T(0))) return {};
     if (!(R > T(0))) return {T(0), T(0), T(0), Status::degenerate};
-    const T a = std::sqrt(R) * std::sqrt(delta); // contact radius [m]; sqrt(R delta) could overflow
+    const T a = std::sqrt(R * delta); // contact radius [m]; an overflow here ends as an infinite energy
     const T F = T(4) / T(3) * E_ * a * delta;
     const T energy = T(2) / T(5) * F * delta;
     if (!std::isfinite(energy)) return {T(0), T(0), T(0), Status::out_of_range}; // energy >= F delta / 3
