@@ -430,8 +430,7 @@ private:
     range::modulus("young", m.young);
     check::positive("poisson", m.poisson, "(0, inf) (CPM's poisson is G/E = ks/kn, not a Poisson ratio)");
     range::friction_angle("frictionAngle", m.friction_angle);
-    check::require(std::isfinite(m.cohesion) && (m.cohesion == T(0) || (m.cohesion >= T(1e-3) && m.cohesion <= T(1e11))),
-                   "sigmaT", m.cohesion, "{0} or [1e-3, 1e11] Pa (the cohesion; must be given, Yade's default is NaN)");
+    check::closed("sigmaT", m.cohesion, T(0), T(1e11), "[0, 1e11] Pa (the cohesion; must be given, Yade's default is NaN)");
     check::positive("epsCrackOnset", m.eps_crack_onset, "(0, inf) (must be given; Yade's default is NaN)");
     if (Damage::accepts_rel_ductility_one)
       check::require(std::isfinite(m.rel_ductility) && m.rel_ductility >= T(1), "relDuctility", m.rel_ductility,

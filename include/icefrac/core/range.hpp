@@ -25,10 +25,9 @@ template <class T> void density(const char* name, T v) { check::closed(name, v, 
 /// Strengths and stress scales [Pa] that must be positive: 1e-3 Pa to 1e11 Pa (the ideal strength
 /// of the stiffest solid is about E/10). Ice: 1e5 to 1e7 Pa.
 template <class T> void strength(const char* name, T v) { check::closed(name, v, T(1e-3), T(1e11), "[1e-3, 1e11] Pa"); }
-/// Strengths that may be zero (a cohesionless material, no tensile strength) [Pa].
-template <class T> void strength_or_zero(const char* name, T v) {
-  check::require(std::isfinite(v) && (v == T(0) || (v >= T(1e-3) && v <= T(1e11))), name, v, "{0} or [1e-3, 1e11] Pa");
-}
+/// Strengths that may be zero (a cohesionless material, no tensile strength) [Pa]: [0, 1e11]. A
+/// kernel that accepts 0 never divides by it, so no lower bound is needed.
+template <class T> void strength_or_zero(const char* name, T v) { check::closed(name, v, T(0), T(1e11), "[0, 1e11] Pa"); }
 /// Fracture energies [J/m^2]: 1e-6 (a weak interface) to 1e7 (tough steels are about 1e5).
 /// Ice: about 1 J/m^2.
 template <class T> void fracture_energy(const char* name, T v) {
