@@ -426,7 +426,7 @@ private:
   static void validate(const CpmMaterial<T>& m) {
     // physical ranges (core/range.hpp). A bond modulus from soft polymers to diamond: outside it
     // kn dt^2/m under- or overflows. With the density's range the wave speed sqrt(young/density)
-    // lies in [0.1, 1e6] m/s, inside range::wave_speed, so it needs no check of its own.
+    // (ice: 3.1e3 m/s) lies in [0.1, 1e6] m/s, so it needs no check of its own.
     range::modulus("young", m.young);
     check::positive("poisson", m.poisson, "(0, inf) (CPM's poisson is G/E = ks/kn, not a Poisson ratio)");
     range::friction_angle("frictionAngle", m.friction_angle);

@@ -55,8 +55,5 @@ template <class T> void friction_angle(const char* name, T v) {
 template <class T> void damping_ratio(const char* name, T v) { check::closed(name, v, T(0), T(100), "[0, 100]"); }
 /// Frequencies and sampling rates [Hz]: 1e-9 (one per 30 years) to 1e12.
 template <class T> void frequency(const char* name, T v) { check::closed(name, v, T(1e-9), T(1e12), "[1e-9, 1e12] Hz"); }
-/// Elastic wave speeds [m/s] derived from a modulus and a density: 1e-2 to 1e6 (sqrt(1e12 / 1),
-/// the stiffest solid at the lightest density). Ice: about 3.9e3 m/s.
-template <class T> void wave_speed(const char* name, T v) { check::closed(name, v, T(1e-2), T(1e6), "[1e-2, 1e6] m/s"); }
 
 } // namespace icefrac::range
