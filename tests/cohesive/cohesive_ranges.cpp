@@ -1,0 +1,30 @@
+// Fuzzing finding kept as a test (tests/fuzz/corpus/cohesive/regression-3): a shear strength of
+// 1.76e264 Pa and a mixed-mode exponent XMU = -1.3e234 were accepted (both finite and of the right
+// sign) and the update returned a non-finite traction with Status::ok. They are now refused where
+// the law is built, by physical range (core/range.hpp, docs/conventions.md "Physical ranges").
+#include "support.hpp"
+
+#include <icefrac/cohesive/cohesive_law.hpp>
+#include <icefrac/cohesive/tslc.hpp>
+
+using namespace icefrac;
+
+TEMPLATE_TEST_CASE("cohesive: strengths, energies and mixed-mode exponents by physical range", "[cohesive][errors]", float,
+                   double) {
+  using T = TestType;
+  const ExponentialTslc<T> curve(T(0.82), T(360));
+  using Law = CohesiveLaw<T, ExponentialTslc<T>, Mat186MixedMode<T>>;
+  const CohesiveParameters<T> ok{T(9.7e6), T(5e6), T(2590), T(1812)};
+  CHECK_NOTHROW(Law(ok, curve, Mat186MixedMode<T>(0, T(-1.5))));
+  // the finding's strength (float cannot even hold it: it reads inf, refused the same way)
+  test::require_parameter_error([&] { Law({T(9.7e6), T(1.76e264), T(2590), T(1812)}, curve, Mat186MixedMode<T>(0, T(2))); },
+                                "S");
+  test::require_parameter_error([&] { Law({T(1e12), T(5e6), T(2590), T(1812)}, curve, Mat186MixedMode<T>(0, T(2))); }, "T");
+  test::require_parameter_error([&] { Law({T(9.7e6), T(5e6), T(1e9), T(1812)}, curve, Mat186MixedMode<T>(0, T(2))); }, "G_I");
+  test::require_parameter_error([&] { Law({T(9.7e6), T(5e6), T(2590), T(1e-9)}, curve, Mat186MixedMode<T>(0, T(2))); },
+                                "G_II");
+  // the finding's exponent; and the power law's and Benzeggagh-Kenane's own
+  test::require_parameter_error([] { Mat186MixedMode<T>(0, T(-1.3e30)); }, "XMU");
+  test::require_parameter_error([] { PowerLawMixedMode<T>(T(1e3)); }, "XMU");
+  test::require_parameter_error([] { BenzeggaghKenane<T>(T(1e3)); }, "eta");
+}
