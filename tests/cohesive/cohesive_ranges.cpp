@@ -7,6 +7,8 @@
 #include <icefrac/cohesive/cohesive_law.hpp>
 #include <icefrac/cohesive/tslc.hpp>
 
+#include <type_traits>
+
 using namespace icefrac;
 
 TEMPLATE_TEST_CASE("cohesive: strengths, energies and mixed-mode exponents by physical range", "[cohesive][errors]", float,
@@ -16,9 +18,9 @@ TEMPLATE_TEST_CASE("cohesive: strengths, energies and mixed-mode exponents by ph
   using Law = CohesiveLaw<T, ExponentialTslc<T>, Mat186MixedMode<T>>;
   const CohesiveParameters<T> ok{T(9.7e6), T(5e6), T(2590), T(1812)};
   CHECK_NOTHROW(Law(ok, curve, Mat186MixedMode<T>(0, T(-1.5))));
-  // the finding's strength (float cannot even hold it: it reads inf, refused the same way)
-  test::require_parameter_error([&] { Law({T(9.7e6), T(1.76e264), T(2590), T(1812)}, curve, Mat186MixedMode<T>(0, T(2))); },
-                                "S");
+  // the finding's strength (float cannot hold it: 1e38 there)
+  const T huge = T(std::is_same_v<T, float> ? 1e38 : 1.76e264);
+  test::require_parameter_error([&] { Law({T(9.7e6), huge, T(2590), T(1812)}, curve, Mat186MixedMode<T>(0, T(2))); }, "S");
   test::require_parameter_error([&] { Law({T(1e12), T(5e6), T(2590), T(1812)}, curve, Mat186MixedMode<T>(0, T(2))); }, "T");
   test::require_parameter_error([&] { Law({T(9.7e6), T(5e6), T(1e9), T(1812)}, curve, Mat186MixedMode<T>(0, T(2))); }, "G_I");
   test::require_parameter_error([&] { Law({T(9.7e6), T(5e6), T(2590), T(1e-9)}, curve, Mat186MixedMode<T>(0, T(2))); },
