@@ -49,7 +49,7 @@ TEST_CASE("Lode angle of tiny equal shears on a much larger hydrostatic stress",
   REQUIRE(std::isfinite(theta));
   CHECK(std::abs(theta - std::acos(T(-1)) / T(6)) <= T(1e-7)); // sqrt(eps) at the corner, as above
   const Invariants<T> inv = invariants(m);
-  CHECK(inv.J2 > T(0));
+  // J2 itself [Pa^2] is 1.5 (1.4e-225)^2, below the smallest double: only the angle is representable
   CHECK(std::isfinite(inv.lode));
   // the principal values: the mean plus the deviator's, all three the mean within rounding of it
   const Vec3<T> v = principal_values(m);
