@@ -30,3 +30,13 @@ TEMPLATE_TEST_CASE("cohesive: strengths, energies and mixed-mode exponents by ph
   test::require_parameter_error([] { PowerLawMixedMode<T>(T(1e3)); }, "XMU");
   test::require_parameter_error([] { BenzeggaghKenane<T>(T(1e3)); }, "eta");
 }
+
+TEST_CASE("cohesive: an exponential curve whose exp(-k) underflows in float is refused", "[cohesive][errors]") {
+  // fuzzing finding (tests/fuzz/corpus/cohesive/regression-4): k = 471 in float, where exp(-k) is 0
+  // and the curve's area came out NaN; every update then returned NaN with Status::ok
+  test::require_parameter_error([] { ExponentialTslc<float>(0.36f, 471.0f); }, "k");
+  CHECK_NOTHROW(ExponentialTslc<double>(0.36, 471.0)); // exp(-471) = 1e-205 is a normal double
+  const ExponentialTslc<float> steep(0.36f, 80.0f);     // the steepest float can hold: area finite
+  CHECK(std::isfinite(steep.area()));
+  CHECK(steep.area() > 0.36f / 2);
+}

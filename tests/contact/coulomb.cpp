@@ -227,3 +227,20 @@ TEMPLATE_TEST_CASE("the Coulomb limit holds when the trial force's squares under
   CHECK(r.force.cwiseAbs().maxCoeff() == T(0));
   CHECK(r.spring.displacement.cwiseAbs().maxCoeff() == T(0));
 }
+
+TEST_CASE("the Coulomb limit holds when the slip scale is subnormal", "[contact][coulomb][extremes]") {
+  // fuzzing finding (tests/fuzz/corpus/contact/regression-3): a tangential speed of 1.7e304 m/s
+  // gave a trial force near 1e308 N against a limit of 4e-3 N; limit/|F_trial| = 3e-311 is
+  // subnormal, kept 42 bits, and the slipped force came out 1e-13 above mu F_n
+  using T = double;
+  const auto c = CoulombFriction<T>::make(FrictionDecay<T>::make(T(0.01), T(0.0106), T(9.6)), T(0.1));
+  TangentialSpring<T, 3> s;
+  TangentVector<T, 3> v(T(-140), T(-1.75e-6), T(-1.7265625e304));
+  const T F_n = T(0.4), k_n = T(5e5);
+  const auto r = c.update(s, v, F_n, k_n, T(0.15));
+  REQUIRE(r.status == Status::ok);
+  REQUIRE(r.sliding);
+  // mu(|v| -> inf) = mu_D; the force lies on the limit to a few eps, never above it
+  CHECK(r.force.stableNorm() <= T(0.0106) * F_n * (T(1) + T(4) * test::eps<T>));
+  CHECK(r.force.stableNorm() >= T(0.0106) * F_n * (T(1) - T(4) * test::eps<T>));
+}

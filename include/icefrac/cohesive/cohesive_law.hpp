@@ -217,6 +217,12 @@ public:
               T(1) / A, p.normal_strength / p.G_I, p.shear_strength / p.G_II};
     slope0_ = curve_.initial_slope();
     penalty_ = (T(1) + p.stfsf) * normal_stiffness();
+    // derived: the curve's area and slope, the failure separations and the stiffnesses they give
+    check::require(A > T(0) && A < T(1), "A_TSLC (of the curve)", A, "(0, 1)");
+    check::require(std::isfinite(slope0_) && slope0_ > T(0), "t'(0) (of the curve)", slope0_, "(0, inf)");
+    check::require(std::isfinite(penalty_) && std::isfinite(shear_stiffness()) && shear_stiffness() > T(0) &&
+                       normal_stiffness() > T(0),
+                   "STFSF", p.stfsf, "values whose stiffnesses (1 + STFSF) T t'(0) / delta^F are finite");
   }
 
   const CohesiveModes<T>& modes() const noexcept { return modes_; }

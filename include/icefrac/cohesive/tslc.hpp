@@ -123,10 +123,13 @@ private:
 template <class T> class ExponentialTslc {
 public:
   using scalar_type = T;
-  /// lambda_1 [-] in (0, 1); k [-] decay rate of the softening branch, in (0, 700].
+  /// lambda_1 [-] in (0, 1); k [-] decay rate of the softening branch, in (0, 700] and with
+  /// exp(-k) a normal number of T (float: k <= 87): a zero exp(-k) times an infinite
+  /// expm1(k (1 - s)) made the curve and its area NaN (a fuzzing finding in float, k = 471).
   ExponentialTslc(T lambda_1, T k) : l1_(lambda_1), k_(k) {
     check::open("lambda_1", lambda_1, T(0), T(1), "(0, 1)");
-    check::require(std::isfinite(k) && k > T(0) && k <= T(700), "k", k, "(0, 700]");
+    check::require(std::isfinite(k) && k > T(0) && k <= T(700) && std::exp(-k) >= std::numeric_limits<T>::min(), "k", k,
+                   sizeof(T) >= sizeof(double) ? "(0, 700]" : "(0, 87] (exp(-k) must be a normal float)");
     q_ = -std::expm1(-k);  // 1 - exp(-k), accurate for small k
     ek_ = std::exp(-k);
     area_ = soft_integral(T(1)) * (T(1) - l1_) + l1_ / T(2);

@@ -123,8 +123,13 @@ public:
     // slip: back onto the limit along the trial direction; the spring shrinks to match
     r.sliding = true;
     const T scale = limit / f_trial_norm;
-    r.force = f_trial * scale;
-    r.spring.displacement = u_trial * scale;
+    if (scale >= std::numeric_limits<T>::min()) {
+      r.force = f_trial * scale;
+      r.spring.displacement = u_trial * scale;
+    } else { // rare: a subnormal scale keeps too few bits to hold |F| <= mu F_n; normalise first
+      r.force = (f_trial / f_trial_norm) * limit;
+      r.spring.displacement = (u_trial / f_trial_norm) * limit;
+    }
     // k_t > 0 here, since f_trial_norm > limit >= 0
     const T before = k_t * spring.displacement.squaredNorm() / T(2);
     r.stored = limit * limit / (T(2) * k_t);
