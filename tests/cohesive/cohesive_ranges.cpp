@@ -29,6 +29,8 @@ TEMPLATE_TEST_CASE("cohesive: strengths, energies and mixed-mode exponents by ph
   test::require_parameter_error([] { Mat186MixedMode<T>(0, T(-1.3e30)); }, "XMU");
   test::require_parameter_error([] { PowerLawMixedMode<T>(T(1e3)); }, "XMU");
   test::require_parameter_error([] { BenzeggaghKenane<T>(T(1e3)); }, "eta");
+  // fuzzing finding (regression-5): a power-law exponent of 2.2e-16
+  test::require_parameter_error([] { PowerLawMixedMode<T>(T(2.2e-16)); }, "XMU");
 }
 
 TEST_CASE("cohesive: an exponential curve whose exp(-k) underflows in float is refused", "[cohesive][errors]") {

@@ -73,7 +73,8 @@ TEMPLATE_TEST_CASE("strength grows as size shrinks and stays finite at d -> 0", 
   using T = TestType;
   check_monotone_and_finite(ConstantStrength<T>::make(T(0.8e6)));
   check_monotone_and_finite(PowerLawStrength<T>::make(T(0.8e6), T(1), T(0.25), T(1e-6)));
-  check_monotone_and_finite(PowerLawStrength<T>::make(T(0.8e6), T(1), T(2), T(1e-3)));
+  // cap at 1 cm: 0.8 MPa (1e-2)^-2 = 8 GPa; the old 1 mm cap gave 800 GPa, above any solid's strength
+  check_monotone_and_finite(PowerLawStrength<T>::make(T(0.8e6), T(1), T(2), T(1e-2)));
   check_monotone_and_finite(BazantStrength<T>::make(T(0.8e6), T(0.5)));
   check_monotone_and_finite(LinearDrop<T>{T(1e6), T(1e3), T(1e5)});
 }

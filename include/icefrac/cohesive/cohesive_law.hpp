@@ -78,10 +78,9 @@ concept MixedModeLaw = requires(const M m, const CohesiveModes<T>& d, T c2, T s2
 template <class T> class PowerLawMixedMode {
 public:
   /// xmu [-] > 0, exponent of the power law (1: linear interaction, seed 001 used 1).
-  /// XMU [-] in (0, 100]: measured exponents are 1 to 2; (G/G_c)^XMU past 100 under- or overflows.
-  explicit PowerLawMixedMode(T xmu) : xmu_(xmu) {
-    check::require(std::isfinite(xmu) && xmu > T(0) && xmu <= T(100), "XMU", xmu, "(0, 100] for the power law");
-  }
+  /// XMU [-] in [0.1, 100]: measured exponents are 1 to 2; (G/G_c)^XMU and its 1/XMU root under-
+  /// or overflow outside (a fuzzing finding: XMU = 2.2e-16, tests/fuzz/corpus/cohesive/regression-5).
+  explicit PowerLawMixedMode(T xmu) : xmu_(xmu) { check::closed("XMU", xmu, T(0.1), T(100), "[0.1, 100] for the power law"); }
   T exponent() const noexcept { return xmu_; }
 
   UltimateLengths<T> lengths(const CohesiveModes<T>& d, T c2, T s2) const noexcept { // seed 001 eq 9 (corrected)
@@ -106,10 +105,8 @@ private:
 template <class T> class BenzeggaghKenane {
 public:
   /// eta [-] > 0 (LS-DYNA: XMU = -eta).
-  /// eta [-] in (0, 100] (measured: 1 to 3; XMU = -eta < 0).
-  explicit BenzeggaghKenane(T eta) : eta_(eta) {
-    check::require(std::isfinite(eta) && eta > T(0) && eta <= T(100), "eta", eta, "(0, 100] (XMU = -eta < 0)");
-  }
+  /// eta [-] in [0.1, 100] (measured: 1 to 3; XMU = -eta < 0).
+  explicit BenzeggaghKenane(T eta) : eta_(eta) { check::closed("eta", eta, T(0.1), T(100), "[0.1, 100] (XMU = -eta < 0)"); }
   T exponent() const noexcept { return eta_; }
 
   UltimateLengths<T> lengths(const CohesiveModes<T>& d, T c2, T s2) const noexcept { // seed 001 eq 9, B-K form
@@ -152,8 +149,8 @@ private:
     return tes;
   }
   static T checked_xmu(T xmu) {
-    check::require(std::isfinite(xmu) && xmu != T(0) && std::abs(xmu) <= T(100), "XMU", xmu,
-                   "[-100, 0) Benzeggagh-Kenane or (0, 100] power law");
+    check::require(std::isfinite(xmu) && std::abs(xmu) >= T(0.1) && std::abs(xmu) <= T(100), "XMU", xmu,
+                   "[-100, -0.1] Benzeggagh-Kenane or [0.1, 100] power law");
     return xmu;
   }
   int tes_;
