@@ -30,7 +30,8 @@ template <class T, int D, class C> void drive(const C& c, T mu_max, fuzz::Input&
     ICEFRAC_FUZZ_REQUIRE(std::isfinite(r.normal_force) && r.normal_force >= T(0) && r.tangential_force.allFinite() &&
                              r.spring.displacement.allFinite(),
                          "contact: ok with non-finite or pulling force");
-    ICEFRAC_FUZZ_REQUIRE(r.tangential_force.norm() <= mu_max * r.normal_force * (T(1) + T(64) * std::numeric_limits<T>::epsilon()) +
+    // stableNorm: the squares of a force near 1e-22 N are subnormal in float, and norm() loses bits
+    ICEFRAC_FUZZ_REQUIRE(r.tangential_force.stableNorm() <= mu_max * r.normal_force * (T(1) + T(64) * std::numeric_limits<T>::epsilon()) +
                              std::numeric_limits<T>::min(),
                          "contact: tangential force beyond the Coulomb limit");
   } else {
