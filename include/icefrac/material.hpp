@@ -43,7 +43,8 @@ public:
   UpdateResultWithTangent<T> update_with_tangent(const State& s, const Sym6<T>& strain_increment, T dt) const noexcept {
     UpdateResultWithTangent<T> r;
     static_cast<UpdateResult<T>&>(r) = integrator_.integrate(elastic_, inelastic_, s, strain_increment, dt, &r.tangent);
-    refuse_non_finite(s, r, r.tangent.allFinite());
+    const T tangent_sum = r.tangent.sum(); // NaN or Inf anywhere reaches it: one pass, no early-exit scan
+    refuse_non_finite(s, r, tangent_sum - tangent_sum == T(0));
     if (!succeeded(r.status)) r.tangent = elastic_.stiffness();
     return r;
   }

@@ -111,9 +111,6 @@ enum class Extreme {
                    // a 1e7 Pa deviator is below its rounding; the no-strength fallback (degenerate)
   flat_edge_float, // sharp surface, phi = 89 deg, float: the edge system's planes are parallel to
                    // 1 - sin(phi) = 1.5e-4, beyond float's resolution; hydrostatic fallback (degenerate)
-  flat_cap,        // rounded surface + cap, phi = 89 deg, gamma dt >= 1e8, the 1e-1 increment: the
-                   // rounded cone is parallel to the cap plane to 1.5e-4, and the Newton on the
-                   // cone + cap set from the trial (1e9 Pa away) diverges (not_converged)
   unexplained
 };
 struct ExtremeCase {
@@ -127,7 +124,6 @@ template <class T> Extreme classify(const ExtremeCase& k, Status st) {
   if (st == Status::degenerate && k.rounded && tiny_phi && tiny_c) return Extreme::no_strength;
   if (st == Status::degenerate && k.rounded && tiny_phi && k.c >= 1e9 && k.state == 3) return Extreme::far_apex;
   if (st == Status::degenerate && !k.rounded && flat && std::is_same_v<T, float>) return Extreme::flat_edge_float;
-  if (st == Status::not_converged && k.rounded && k.cap && flat && k.gamma_dt >= 1e8 && k.increment == 3) return Extreme::flat_cap;
   return Extreme::unexplained;
 }
 
@@ -217,12 +213,49 @@ TEMPLATE_TEST_CASE("extremes matrix: phi, c, gamma, dt, huge increments, apex, c
     CHECK(classes[Extreme::flat_edge_float] > 0);
   else
     CHECK(classes[Extreme::flat_edge_float] == 0); // double resolves the phi = 89 deg edges
-  // flat_cap is every state of the 1e-1 increment at both gamma dt >= 1e8 (1e20 x 1e-12 and
-  // 1e20 x 1e6), i.e. membership of the whole input class: 7 states x 2
-  CHECK(classes[Extreme::flat_cap] == 14);
+  // (the former flat_cap class, 14 not_converged in both types, is gone: next test case)
   WARN("extremes: " << updates << " updates, " << refused << " refused; no_strength " << classes[Extreme::no_strength]
-                     << ", far_apex " << classes[Extreme::far_apex] << ", flat_edge_float " << classes[Extreme::flat_edge_float]
-                     << ", flat_cap " << classes[Extreme::flat_cap]);
+                     << ", far_apex " << classes[Extreme::far_apex] << ", flat_edge_float " << classes[Extreme::flat_edge_float]);
+}
+
+TEMPLATE_TEST_CASE("the rounded cone nearly parallel to the cap (phi = 89 deg) returns from 1e9 Pa outside", "[material][extremes]",
+                   float, double) {
+  // The extremes matrix's former flat_cap class: the cone is parallel to the cap plane to
+  // 1 - sin(phi) = 1.5e-4 and the Newton on the cone + cap set diverged from the trial; it now
+  // starts from the converged return of the largest subset already tried (principal_return.hpp).
+  using T = TestType;
+  const auto el = IsotropicElastic<T>::from_young_poisson(T(9.5e9), T(0.3));
+  std::mt19937_64 rng(43);
+  int returns = 0;
+  for (T c : {T(1e-12), T(1e9)}) {
+    const MohrCoulomb<T, AbboSloan> round(c, deg(T(89)), Rounding<T>{deg(T(25)), T(0)});
+    const auto y = WithTensionCutoff(round, std::min(T(0.5) * round.apex_mean_stress(), T(1e9)));
+    const Material ri(el, RateIndependent(y));
+    for (T gamma_dt : {T(1e8), T(1e26)}) {
+      const Material mat(el, Perzyna(y, T(1e20)));
+      for (int n = 0; n < 20; ++n) {
+        MaterialState<T> s;
+        s.stress = test::random_sym6<T>(rng, T(1e7));
+        const Sym6<T> de = test::random_sym6<T>(rng, T(1e-1));
+        const Sym6<T> trial = s.stress + el.stress_increment(de);
+        if (!(y.value(trial) > T(0))) continue; // a random increment may unload: nothing to return
+        ++returns;
+        const T size = trial.norm(); // ~1e9 Pa
+        const auto r = mat.update_with_tangent(s, de, gamma_dt / T(1e20));
+        const auto q = ri.update(s, de, T(1));
+        REQUIRE(r.status == Status::ok);
+        CHECK(r.plastic);
+        CHECK(r.tangent.allFinite());
+        // on the surface to the return's tolerance (256 eps of the trial's size); the overstress
+        // Lambda / (gamma dt) is below 1e-8 Pa here
+        CHECK(std::abs(y.value(r.state.stress)) <= T(256) * eps<T> * size);
+        // and the rate-independent return of the same trial (gamma dt -> inf), to its rounding
+        REQUIRE(q.status == Status::ok);
+        CHECK((r.state.stress - q.state.stress).norm() <= T(1e3) * eps<T> * size);
+      }
+    }
+  }
+  CHECK(returns >= 40); // of 80 draws: the case is exercised, not skipped
 }
 
 TEMPLATE_TEST_CASE("explicit Euler with gamma = 1e20 over dt = 1e6 s is refused, implicit is rate-independent", "[material][extremes]",

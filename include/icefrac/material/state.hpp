@@ -38,9 +38,12 @@ template <class T> struct UpdateResultWithTangent : UpdateResult<T> {
 };
 
 namespace detail {
+/// Every input finite and dt >= 0. x - x is exactly 0 for finite x and NaN for Inf or NaN, and a
+/// NaN survives the sum: one branch-free reduction instead of four allFinite scans.
 template <class T> bool finite_input(const MaterialState<T>& s, const Sym6<T>& de, T dt) noexcept {
-  return s.stress.allFinite() && s.plastic_strain.allFinite() && std::isfinite(s.equivalent_plastic_strain) &&
-         de.allFinite() && std::isfinite(dt) && dt >= T(0);
+  const Sym6<T> z = (s.stress - s.stress) + (s.plastic_strain - s.plastic_strain) + (de - de);
+  const T e = s.equivalent_plastic_strain;
+  return z.sum() + (e - e) + (dt - dt) == T(0) && dt >= T(0);
 }
 } // namespace detail
 

@@ -30,22 +30,25 @@ namespace detail {
 template <class T>
 Mat6<T> spectral_tangent(const Vec3<T>& sig, const Vec3<T>& tr, const Mat3<T>& dirs, const Mat3<T>& Q, const Mat3<T>& De,
                          T G) noexcept {
+  // C = P Cp P^T with P = [N_1 N_2 N_3 M_12 M_13 M_23] (the Mandel rotation to the principal
+  // frame) and Cp = diag(Q D, 2G r_12, 2G r_13, 2G r_23): one 6x6 product instead of nine
+  // 6x6 dyads, since the tangent is block diagonal in principal space.
+  Mat6<T> P;
+  for (int a = 0; a < 3; ++a) P.col(a) = mandel_dyad<T>(dirs.col(a));
   const Mat3<T> QD = Q * De;
-  Sym6<T> N[3];
-  for (int a = 0; a < 3; ++a) N[a] = mandel_dyad<T>(dirs.col(a));
-  Mat6<T> C = Mat6<T>::Zero();
-  for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b) C += QD(a, b) * N[a] * N[b].transpose();
   const T scale = tr.cwiseAbs().maxCoeff();
   const T tie = std::sqrt(std::numeric_limits<T>::epsilon()) * scale;
+  Mat6<T> W;
+  W.template leftCols<3>() = P.template leftCols<3>() * QD;
+  int col = 3;
   for (int a = 0; a < 3; ++a)
-    for (int b = a + 1; b < 3; ++b) {
+    for (int b = a + 1; b < 3; ++b, ++col) {
       const T gap = tr[a] - tr[b];
       const T ratio = std::abs(gap) > tie ? (sig[a] - sig[b]) / gap : (Q(a, a) - Q(a, b) + Q(b, b) - Q(b, a)) / T(2);
-      const Sym6<T> M = mandel_shear<T>(dirs.col(a), dirs.col(b));
-      C += (T(2) * G * ratio) * M * M.transpose();
+      P.col(col) = mandel_shear<T>(dirs.col(a), dirs.col(b));
+      W.col(col) = (T(2) * G * ratio) * P.col(col);
     }
-  return C;
+  return W * P.transpose();
 }
 
 } // namespace detail

@@ -76,6 +76,57 @@ bool small_solve(Eigen::Matrix<T, N, N>& A, Eigen::Matrix<T, N, C>& B, int n, in
   return true;
 }
 
+/// The active-set Newton system [A B; C E] x = rhs (A the 3x3 stress block, E the k x k multiplier
+/// block, m = 3 + k rows) by its Schur complement: A^-1 from cofactors, then the k x k system
+/// S = E - C A^-1 B. A = I + mu D Hg / 2G is well conditioned at any sensible multiplier; where
+/// it is not (|det A| below 1e-4 of its scale), the whole system goes to small_solve's pivoting.
+/// A few hundred instructions less per Newton step than elimination on the full system.
+template <class T, int N, int C>
+bool active_set_solve(const Eigen::Matrix<T, N, N>& J, Eigen::Matrix<T, N, C>& X, int m, int ncols) noexcept {
+  const int k = m - 3;
+  Mat3<T> Ai;
+  Ai(0, 0) = J(1, 1) * J(2, 2) - J(1, 2) * J(2, 1);
+  Ai(0, 1) = J(0, 2) * J(2, 1) - J(0, 1) * J(2, 2);
+  Ai(0, 2) = J(0, 1) * J(1, 2) - J(0, 2) * J(1, 1);
+  Ai(1, 0) = J(1, 2) * J(2, 0) - J(1, 0) * J(2, 2);
+  Ai(1, 1) = J(0, 0) * J(2, 2) - J(0, 2) * J(2, 0);
+  Ai(1, 2) = J(0, 2) * J(1, 0) - J(0, 0) * J(1, 2);
+  Ai(2, 0) = J(1, 0) * J(2, 1) - J(1, 1) * J(2, 0);
+  Ai(2, 1) = J(0, 1) * J(2, 0) - J(0, 0) * J(2, 1);
+  Ai(2, 2) = J(0, 0) * J(1, 1) - J(0, 1) * J(1, 0);
+  const T det = J(0, 0) * Ai(0, 0) + J(0, 1) * Ai(1, 0) + J(0, 2) * Ai(2, 0);
+  const T amax = J.template topLeftCorner<3, 3>().cwiseAbs().maxCoeff();
+  if (k < 1 || k > 4 || !(std::abs(det) > T(1e-4) * amax * amax * amax)) {
+    Eigen::Matrix<T, N, N> Jw = J;
+    return small_solve<T, N, C>(Jw, X, m, ncols);
+  }
+  Ai /= det;
+  Eigen::Matrix<T, 3, 4> Z; // A^-1 B
+  for (int c = 0; c < k; ++c) Z.col(c) = Ai * J.template block<3, 1>(0, 3 + c);
+  Eigen::Matrix<T, 4, 4> S;
+  Eigen::Matrix<T, 4, C> R;
+  Eigen::Matrix<T, 3, C> Y; // A^-1 rhs_top
+  for (int j = 0; j < ncols; ++j) Y.col(j) = Ai * X.template block<3, 1>(0, j);
+  for (int r = 0; r < k; ++r) {
+    const Eigen::Matrix<T, 1, 3> Cr = J.template block<1, 3>(3 + r, 0);
+    for (int c = 0; c < k; ++c) S(r, c) = J(3 + r, 3 + c) - Cr.dot(Z.col(c).transpose());
+    for (int j = 0; j < ncols; ++j) R(r, j) = X(3 + r, j) - Cr.dot(Y.col(j).transpose());
+  }
+  if (!small_solve<T, 4, C>(S, R, k, ncols)) {
+    Eigen::Matrix<T, N, N> Jw = J;
+    return small_solve<T, N, C>(Jw, X, m, ncols);
+  }
+  for (int j = 0; j < ncols; ++j) {
+    Vec3<T> top = Y.col(j);
+    for (int c = 0; c < k; ++c) {
+      top -= Z.col(c) * R(c, j);
+      X(3 + c, j) = R(c, j);
+    }
+    X.template block<3, 1>(0, j) = top;
+  }
+  return true;
+}
+
 /// All masks of n bits with 1..4 members, by size, then value.
 template <int n> constexpr auto active_set_order() noexcept {
   constexpr int count = [] {
@@ -92,17 +143,18 @@ template <int n> constexpr auto active_set_order() noexcept {
   return out;
 }
 
+/// The bit mask of the surfaces violated at the trial point (f_i > tol_f).
+template <class Values, class T> constexpr unsigned violated_mask(const Values& f, T tol_f, int n) noexcept {
+  unsigned v = 0u;
+  for (int i = 0; i < n; ++i)
+    if (f[i] > tol_f) v |= 1u << i;
+  return v;
+}
+
 /// Which pass tries an active set: first the sets whose surfaces all are violated at the trial
 /// point, then those with at least one violated and one not.
-template <class Values, class T>
-constexpr bool tried_in_pass(unsigned mask, const Values& f, T tol_f, int n, int pass) noexcept {
-  bool all_violated = true, any_violated = false;
-  for (int i = 0; i < n; ++i)
-    if (mask & (1u << i)) {
-      const bool v = f[i] > tol_f;
-      all_violated = all_violated && v;
-      any_violated = any_violated || v;
-    }
+constexpr bool tried_in_pass(unsigned mask, unsigned violated, int pass) noexcept {
+  const bool all_violated = (mask & ~violated) == 0u, any_violated = (mask & violated) != 0u;
   return pass == 0 ? all_violated : (any_violated && !all_violated);
 }
 
@@ -155,9 +207,10 @@ PrincipalReturn<T> return_to_planes(const Y& y, const Inelastic& inel, const Vec
   out.stress = trial;
   if (*std::max_element(f.begin(), f.end()) <= tol_f) return out; // on the surface to rounding: no flow
   static constexpr auto order = active_set_order<n>();
+  const unsigned violated = violated_mask(f, tol_f, n);
   for (int pass = 0; pass < 2; ++pass) {
     for (const unsigned mask : order) {
-      if (!tried_in_pass(mask, f, tol_f, n, pass)) continue;
+      if (!tried_in_pass(mask, violated, pass)) continue;
       if (!yield_traits<Y>::plausible_active_set(mask)) continue;
       ++out.work.active_sets;
       int idx[4], k = 0;
@@ -306,10 +359,19 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
     }
   };
 
+  // Converged points of the active sets tried so far (even those that failed the KKT checks):
+  // a larger set starts its Newton from the largest converged subset, not from the trial. Where
+  // two surfaces are nearly parallel (the rounded cone at phi -> 90 deg against the cap), the
+  // Newton from a trial far outside diverges, from a subset's return it is a small correction.
+  static constexpr unsigned mask_count = 1u << n;
+  std::array<Vec3<T>, mask_count> warm_sig;
+  std::array<std::array<T, n>, mask_count> warm_lam; // by surface index, mu = lambda 2G
+  std::array<bool, mask_count> warm{};
   static constexpr auto order = active_set_order<n>();
+  const unsigned violated = violated_mask(f_tr, tol_f, n);
   for (int pass = 0; pass < 2; ++pass) {
     for (const unsigned mask : order) {
-      if (!tried_in_pass(mask, f_tr, tol_f, n, pass)) continue;
+      if (!tried_in_pass(mask, violated, pass)) continue;
       if (!yield_traits<Y>::plausible_active_set(mask)) continue;
       ++out.work.active_sets;
       int idx[4], k = 0;
@@ -318,12 +380,22 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
       const int m = 3 + k;
       Vec3<T> sig = trial;
       T lam[4] = {0, 0, 0, 0};
+      {
+        unsigned from = 0u;
+        for (unsigned sub = (mask - 1u) & mask; sub != 0u; sub = (sub - 1u) & mask)
+          if (warm[sub] && std::popcount(sub) > std::popcount(from)) from = sub;
+        if (from != 0u) {
+          sig = warm_sig[from];
+          for (int c = 0; c < k; ++c) lam[c] = (from & (1u << idx[c])) ? warm_lam[from][idx[c]] : T(0);
+        }
+      }
       bool converged = false;
       MatN J;
       VecN r;
       // residual (and Jacobian) of the active-set system at (sig, mu); the unknown multipliers are
       // mu = lambda 2G [Pa], so that every column of the Jacobian is O(1)
       const T ls = De(0, 0) - De(0, 1);
+      T f0_last = T(0); // f of the first active surface at the last point evaluated (the current one)
       auto system = [&](const Vec3<T>& sg, const T* lm, VecN& rr, MatN* JJ) {
         Vec3<T> rs = sg - trial;
         if (JJ) {
@@ -362,6 +434,7 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
           for (int c = 0; c < k; ++c) (*JJ)(3, 3 + c) = -(eta / ls) * row;
         }
         rr.template head<3>() = rs;
+        f0_last = f0;
         T sq = 0, mx = 0;
         for (int i = 0; i < m; ++i) {
           sq += rr[i] * rr[i];
@@ -377,9 +450,8 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
           converged = true;
           break;
         }
-        MatN Jw = J;
         VecN dx = -r;
-        if (!small_solve<T, 3 + n, 1>(Jw, dx, m, 1)) break;
+        if (!active_set_solve<T, 3 + n, 1>(J, dx, m, 1)) break;
         // backtracking on |r|^2: the hyperbolic apex and the rounded corners curve strongly
         T alpha = 1;
         Vec3<T> sig_new;
@@ -405,14 +477,17 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
         res = mr.second;
       }
       if (!converged) continue;
+      warm[mask] = true;
+      warm_sig[mask] = sig;
+      for (int c = 0; c < k; ++c) warm_lam[mask][idx[c]] = lam[c];
       bool ok = sig[0] >= sig[1] - tol_f && sig[1] >= sig[2] - tol_f;
       for (int c = 0; c < k; ++c)
         if (lam[c] < -tol_l * ls) ok = false;
-      T phi, dummy_f;
+      T dummy_f;
       Vec3<T> dn, dg;
       Mat3<T> dH;
-      eval(idx[0], sig, phi, dn, dg, dH);
-      phi = std::max(phi, T(0));
+      const T phi = std::max(f0_last, T(0)); // the last system() call was at sig
+
       for (int i = 0; i < n && ok; ++i)
         if (!(mask & (1u << i))) {
           eval(i, sig, dummy_f, dn, dg, dH);
@@ -426,7 +501,7 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
         // d x / d sigma_tr = J^-1 [I; 0]: the top block is Q
         Eigen::Matrix<T, 3 + n, 3> X = Eigen::Matrix<T, 3 + n, 3>::Zero();
         X.template topRows<3>().setIdentity();
-        if (small_solve<T, 3 + n, 3>(J, X, m, 3)) out.Q = X.template topRows<3>();
+        if (active_set_solve<T, 3 + n, 3>(J, X, m, 3)) out.Q = X.template topRows<3>();
       }
       return out;
     }

@@ -1,0 +1,101 @@
+// Instruction counts and one-run time ratios of the material-point updates (issue 15), outside
+// Google Benchmark so that callgrind sees one loop per variant and nothing else:
+//   g++ -std=c++20 -O3 -DNDEBUG -Iinclude -Ibench -isystem /usr/include/eigen3 bench/points_profile.cpp -o points_profile
+//   bench/points_profile.sh ./points_profile     (callgrind: instructions per point of each variant)
+//   taskset -c 1 ./points_profile time             (ns per point and the ratio to computeDirect, one run)
+//   ./points_profile hist                           (Newton iterations of the rounded return per plastic point)
+// The batch is bench_material.cpp's (mc_batch, 1024 points: 40 % elastic, 30 % plastic, 30 % corners),
+// the materials are its sharp and rounded Mohr-Coulomb with the cap, Perzyna, dt = 1 ms.
+#include "mc_batch.hpp"
+
+#include <icefrac/elastic/isotropic.hpp>
+#include <icefrac/material.hpp>
+#include <icefrac/yield/tension_cutoff.hpp>
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+
+using namespace icefrac;
+using T = double;
+
+namespace {
+volatile double sink;
+
+template <class M> __attribute__((noinline)) void run_material(const M& mat, const bench::McBatch<T>& b, bool tangent) {
+  double acc = 0;
+  for (size_t i = 0; i < b.stress.size(); ++i) {
+    MaterialState<T> s;
+    s.stress = b.stress[i];
+    if (tangent) {
+      const auto r = mat.update_with_tangent(s, b.increment[i], T(1e-3));
+      acc += r.tangent(0, 0) + r.state.stress[0];
+    } else {
+      acc += mat.update(s, b.increment[i], T(1e-3)).state.stress[0];
+    }
+  }
+  sink = acc;
+}
+
+__attribute__((noinline)) void run_compute_direct(const bench::McBatch<T>& b) {
+  double acc = 0;
+  for (size_t i = 0; i < b.stress.size(); ++i) {
+    Eigen::SelfAdjointEigenSolver<Mat3<T>> es;
+    es.computeDirect(to_matrix(b.stress[i]));
+    acc += es.eigenvalues()[0] + es.eigenvectors()(0, 0);
+  }
+  sink = acc;
+}
+} // namespace
+
+int main(int argc, char** argv) {
+  const auto el = IsotropicElastic<T>::from_young_poisson(T(9.5e9), T(0.3));
+  const auto sharp = WithTensionCutoff(MohrCoulomb<T>(T(0.5e6), deg(T(30))), T(0.6e6));
+  const auto rounded =
+      WithTensionCutoff(MohrCoulomb<T, AbboSloan>(T(0.5e6), deg(T(30)), Rounding<T>{deg(T(25)), T(0.05e6)}), T(0.6e6));
+  const Material ms(el, Perzyna(sharp, T(1e-7)));
+  const Material mr(el, Perzyna(rounded, T(1e-7)));
+  const auto b = bench::mc_batch<T>(1024);
+  const char* what = argc > 1 ? argv[1] : "";
+  auto variant = [&](const char* v) {
+    if (!std::strcmp(v, "eigen")) run_compute_direct(b);
+    else if (!std::strcmp(v, "sharp")) run_material(ms, b, false);
+    else if (!std::strcmp(v, "sharp_tangent")) run_material(ms, b, true);
+    else if (!std::strcmp(v, "rounded")) run_material(mr, b, false);
+    else if (!std::strcmp(v, "rounded_tangent")) run_material(mr, b, true);
+    else return false;
+    return true;
+  };
+  if (variant(what)) return 0;
+  if (!std::strcmp(what, "time")) {
+    const char* names[] = {"eigen", "sharp", "sharp_tangent", "rounded", "rounded_tangent"};
+    double best[5] = {1e30, 1e30, 1e30, 1e30, 1e30};
+    for (int rep = 0; rep < 30; ++rep) // interleaved, best of 30: the machine's load cancels in the ratios
+      for (int v = 0; v < 5; ++v) {
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int k = 0; k < 20; ++k) variant(names[v]);
+        const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / (20.0 * 1024);
+        best[v] = std::min(best[v], ns);
+      }
+    for (int v = 0; v < 5; ++v) std::printf("%-16s %8.1f ns  %5.2fx computeDirect\n", names[v], best[v], best[v] / best[0]);
+    return 0;
+  }
+  if (!std::strcmp(what, "hist")) {
+    int h[64] = {0};
+    for (size_t i = 0; i < b.stress.size(); ++i) {
+      MaterialState<T> s;
+      s.stress = b.stress[i];
+      const auto r = mr.update(s, b.increment[i], T(1e-3));
+      if (r.plastic) ++h[std::min(63, r.work.newton_iterations)];
+    }
+    std::printf("Newton iterations (counted per residual evaluation checked, all active sets): points\n");
+    for (int i = 0; i < 64; ++i)
+      if (h[i]) std::printf("%d: %d\n", i, h[i]);
+    return 0;
+  }
+  std::fprintf(stderr, "usage: %s eigen|sharp|sharp_tangent|rounded|rounded_tangent|time|hist\n", argv[0]);
+  return 2;
+}
