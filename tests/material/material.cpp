@@ -213,7 +213,8 @@ TEMPLATE_TEST_CASE("extremes matrix: phi, c, gamma, dt, huge increments, apex, c
     CHECK(classes[Extreme::flat_edge_float] > 0);
   else
     CHECK(classes[Extreme::flat_edge_float] == 0); // double resolves the phi = 89 deg edges
-  // (the former flat_cap class, 14 not_converged in both types, is gone: next test case)
+  // no class is not_converged any more (flat_cap, 14 in both types, is fixed: next test case),
+  // so unexplained == 0 also says that no update of the matrix ends not_converged
   WARN("extremes: " << updates << " updates, " << refused << " refused; no_strength " << classes[Extreme::no_strength]
                      << ", far_apex " << classes[Extreme::far_apex] << ", flat_edge_float " << classes[Extreme::flat_edge_float]);
 }

@@ -11,7 +11,9 @@
 // (closed form for Phi = F), i.e. the closed-form plane/edge/apex return of Clausen, Damkilde and
 // Andersen (2006); the active set is the first KKT-consistent one in a fixed enumeration (the
 // brute-force oracle of docs/derivations.md, "Active sets", ordered so the common cases come first).
-// A smooth surface (Abbo-Sloan) adds a Newton iteration per active set.
+// A smooth surface (Abbo-Sloan) adds a Newton iteration per active set, started from the
+// converged point of the largest subset already tried, each step solved by the Schur complement
+// of its 3x3 stress block.
 #include "icefrac/core/status.hpp"
 #include "icefrac/core/tensor.hpp"
 #include "icefrac/material/concepts.hpp"
@@ -487,7 +489,6 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
       Vec3<T> dn, dg;
       Mat3<T> dH;
       const T phi = std::max(f0_last, T(0)); // the last system() call was at sig
-
       for (int i = 0; i < n && ok; ++i)
         if (!(mask & (1u << i))) {
           eval(i, sig, dummy_f, dn, dg, dH);
