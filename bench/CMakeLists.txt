@@ -25,3 +25,7 @@ foreach(src ${tradeoff_sources})
     target_link_libraries(icefrac-tradeoff-${name} PRIVATE OpenMP::OpenMP_CXX)
   endif()
 endforeach()
+
+# Callgrind harness of the material-point updates (bench/points_profile.sh), not built by default.
+add_executable(icefrac-points-profile EXCLUDE_FROM_ALL points_profile.cpp)
+target_link_libraries(icefrac-points-profile PRIVATE icefrac::icefrac icefrac_warnings)

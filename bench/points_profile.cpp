@@ -1,7 +1,7 @@
 // Instruction counts and one-run time ratios of the material-point updates (issue 15), outside
 // Google Benchmark so that callgrind sees one loop per variant and nothing else:
-//   g++ -std=c++20 -O3 -DNDEBUG -Iinclude -Ibench -isystem /usr/include/eigen3 bench/points_profile.cpp -o points_profile
-//   bench/points_profile.sh ./points_profile     (callgrind: instructions per point of each variant)
+//   cmake --build build/release --target icefrac-points-profile   (points_profile below is that binary)
+//   bench/points_profile.sh build/release/bench/icefrac-points-profile    (callgrind: instructions per point of each variant)
 //   taskset -c 1 ./points_profile time             (ns per point and the ratio to computeDirect, one run)
 //   ./points_profile hist                           (Newton iterations of the rounded return per plastic point)
 // The batch is bench_material.cpp's (mc_batch, 1024 points: 40 % elastic, 30 % plastic, 30 % corners),
