@@ -56,9 +56,9 @@ public:
   /// gamma [1/(Pa s)] fluidity >= 0 (0: no viscoplastic flow at all). SI like every icefrac
   /// parameter; tables that print gamma in 1/(MPa s) convert with fluidity_from_per_MPa_s().
   Perzyna(Y yield, T gamma, Flow flow = {}) : yield_(yield), flow_(flow), gamma_(gamma) {
-    // up to 1e6 1/(Pa s): with G >= 1e2 Pa the relaxation time 1/(gamma G) is >= 1e-8 s;
-    // ice's fluidities are about 1e-9 (seed 000)
-    check::closed("gamma", gamma, T(0), T(1e6), "[0, 1e6] 1/(Pa s)");
+    // no upper bound: gamma dt -> inf is the rate-independent limit, which the implicit
+    // integrator reaches (tests/material "extremes matrix" drives gamma = 1e20 on purpose)
+    check::non_negative("gamma", gamma, "[0, inf) 1/(Pa s)");
   }
 
   const Y& yield() const noexcept { return yield_; }
