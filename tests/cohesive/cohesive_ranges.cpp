@@ -14,7 +14,7 @@ using namespace icefrac;
 TEMPLATE_TEST_CASE("cohesive: strengths, energies and mixed-mode exponents by physical range", "[cohesive][errors]", float,
                    double) {
   using T = TestType;
-  const ExponentialTslc<T> curve(T(0.82), T(360));
+  const ExponentialTslc<T> curve(T(0.82), T(80)); // the finding had k = 360: too steep for float (below)
   using Law = CohesiveLaw<T, ExponentialTslc<T>, Mat186MixedMode<T>>;
   const CohesiveParameters<T> ok{T(9.7e6), T(5e6), T(2590), T(1812)};
   CHECK_NOTHROW(Law(ok, curve, Mat186MixedMode<T>(0, T(-1.5))));
