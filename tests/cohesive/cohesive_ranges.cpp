@@ -42,3 +42,20 @@ TEST_CASE("cohesive: an exponential curve whose exp(-k) underflows in float is r
   CHECK(std::isfinite(steep.area()));
   CHECK(steep.area() > 0.36f / 2);
 }
+
+TEMPLATE_TEST_CASE("cohesive: a closing whose penalty traction overflows is refused, state kept", "[cohesive][extremes]", float,
+                   double) {
+  // fuzzing finding (regression-6): delta_3 = -2e306 m; the penalty (1 + STFSF) E_N delta_3 is -inf
+  using T = TestType;
+  const CohesiveLaw<T, BilinearTslc<T>> law({T(6.9e6), T(1e7), T(1662), T(8566)}, BilinearTslc<T>(T(0.001)));
+  CohesiveState<T> s;
+  s.lambda_max = T(0.5);
+  const auto r = law.update(s, Vec3<T>(T(0), T(0), -std::numeric_limits<T>::max() / T(2)));
+  CHECK(r.status == Status::out_of_range);
+  CHECK(r.state.lambda_max == s.lambda_max);
+  CHECK(r.traction == Vec3<T>::Zero());
+  // a finite closing is answered: the penalty is linear, t_3 = (1 + STFSF) E_N delta_3
+  const auto ok = law.update(s, Vec3<T>(T(0), T(0), T(-1e-6)));
+  REQUIRE(ok.status == Status::ok);
+  CHECK(ok.traction[2] == Approx(-law.compression_stiffness() * T(1e-6)).epsilon(4 * test::eps<T>));
+}

@@ -302,6 +302,12 @@ public:
       r.dissipated = dd > T(0) ? g * dd : T(0); // a difference of D may round below 0: never report it
     }
     r.state.lambda_max = lmax;
+    // a closing far beyond any contact's (the penalty times 1e306 m) overflows: refuse it
+    if (!(r.traction.allFinite() && std::isfinite(r.stored) && std::isfinite(r.dissipated))) {
+      r = CohesiveResult<T>{};
+      r.state = state;
+      r.status = Status::out_of_range;
+    }
     return r;
   }
 
@@ -310,7 +316,10 @@ public:
   CohesiveBondResult<T> update(const CohesiveState<T>& state, const Vec3<T>& separation, T area) const noexcept {
     const CohesiveResult<T> r = update(state, separation);
     if (!std::isfinite(area) || area < T(0)) return {state, Vec3<T>::Zero(), T(0), T(0), Status::non_finite_input};
-    return {r.state, area * r.traction, area * r.dissipated, area * r.stored, r.status};
+    const CohesiveBondResult<T> b{r.state, area * r.traction, area * r.dissipated, area * r.stored, r.status};
+    if (succeeded(r.status) && !(b.force.allFinite() && std::isfinite(b.dissipated) && std::isfinite(b.stored)))
+      return {state, Vec3<T>::Zero(), T(0), T(0), Status::out_of_range}; // the area times the traction overflows
+    return b;
   }
 
   /// Normalized energy dissipated on reaching lambda for the first time, int_0^lambda t - lambda t / 2:
