@@ -33,7 +33,7 @@ template <class T> void Rubble<T>::body_forces() {
 /// footprint is the rectangle of the two local axes away from the one nearest the vertical,
 /// turned by their yaw (a tilt shortens it by cos(tilt): ignored, rubble tilts little).
 template <class T> std::pair<Footprint<T>, T> Rubble<T>::footprint(std::size_t q) const noexcept {
-  const Mat3<T> R = p_.orientation[q].toRotationMatrix();
+  const Mat3<T>& R = rot_[q];
   int k = 0;
   for (int c = 1; c < 3; ++c)
     if (std::abs(R(2, c)) > std::abs(R(2, k))) k = c;
@@ -110,8 +110,11 @@ template <class T> void Rubble<T>::wall_force(std::size_t q, const WallCrush<T>&
 }
 
 template <class T> std::pair<Vec3<T>, Vec3<T>> Rubble<T>::hydro(std::size_t q) const noexcept {
+  return hydro(q, p_.orientation[q].toRotationMatrix());
+}
+
+template <class T> std::pair<Vec3<T>, Vec3<T>> Rubble<T>::hydro(std::size_t q, const Mat3<T>& R) const noexcept {
   const Block<T>& b = field_.blocks[q];
-  const Mat3<T> R = p_.orientation[q].toRotationMatrix();
   Vec3<T> F = Vec3<T>::Zero(), M = Vec3<T>::Zero();
   for (int c = 0; c < 8; ++c) {
     const Vec3<T> local((c & 1) ? b.half[0] : -b.half[0], (c & 2) ? b.half[1] : -b.half[1], (c & 4) ? b.half[2] : -b.half[2]);
@@ -130,7 +133,7 @@ template <class T> std::pair<Vec3<T>, Vec3<T>> Rubble<T>::hydro(std::size_t q) c
 /// inertia, against the ground velocity.
 template <class T> void Rubble<T>::water_forces(std::size_t q) {
   const T D = mat_.mass_damping;
-  const auto [Fh, Mh] = hydro(q);
+  const auto [Fh, Mh] = hydro(q, rot_[q]);
   p_.force[q] += Fh - D * mass_phys_[q] * ground_velocity(q);
   p_.torque[q] += Mh - D * inertia_phys_[q].cwiseProduct(p_.angular_velocity[q]);
 }

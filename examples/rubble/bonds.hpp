@@ -6,6 +6,15 @@
 
 namespace icefrac::rubble {
 
+/// Each block's rotation matrix, once per step (parallel over blocks): the bonds read it twice
+/// per bond, the footprint and the water forces once per block.
+template <class T> void Rubble<T>::rotations() {
+  rot_.resize(p_.size());
+  scene::parallel_for(std::ptrdiff_t(p_.size()), [&](std::ptrdiff_t q) {
+    rot_[std::size_t(q)] = p_.orientation[std::size_t(q)].toRotationMatrix();
+  });
+}
+
 /// Each bond's 4 points through the mixed-mode TSLC law (parallel over bonds), the compression
 /// cap C_x on each point's share of the face, the work and dissipation books, then the sums.
 template <class T> void Rubble<T>::bond_forces() {
@@ -22,10 +31,11 @@ template <class T> void Rubble<T>::bond_forces() {
       out.keep = false;
       return out;
     }
-    const Mat3<T> Ri = p_.orientation[i].toRotationMatrix(), Rj = p_.orientation[j].toRotationMatrix();
-    Vec3<T> n0 = Vec3<T>::Zero();
-    n0[f.axis] = field_.blocks[j].centre[f.axis] > field_.blocks[i].centre[f.axis] ? T(1) : T(-1);
-    Vec3<T> n = Ri * n0 + Rj * n0;
+    const Mat3<T>& Ri = rot_[i];
+    const Mat3<T>& Rj = rot_[j];
+    // the face normal n0 = +-e_axis turned by each block, averaged: R n0 is +- a column of R
+    const T sign = field_.blocks[j].centre[f.axis] > field_.blocks[i].centre[f.axis] ? T(1) : T(-1);
+    Vec3<T> n = sign * Ri.col(f.axis) + sign * Rj.col(f.axis);
     n.normalize();
     std::array<Vec3<T>, 4> at;
     std::array<Vec3<T>, 4> force;

@@ -104,6 +104,7 @@ public:
   // --- the run ---
   void step() {
     scene::reset_forces(p_);
+    rotations();
     bond_forces();
     contact_forces();
     body_forces();
@@ -166,6 +167,8 @@ public:
   /// Buoyancy, drag and gravity of block q in its current pose (seed 001 eq 18-20 on the 8
   /// corner nodes): force [N] and torque about the centre [N m].
   std::pair<Vec3<T>, Vec3<T>> hydro(std::size_t q) const noexcept; // body_forces.hpp
+  /// hydro() with block q's rotation matrix R given.
+  std::pair<Vec3<T>, Vec3<T>> hydro(std::size_t q, const Mat3<T>& R) const noexcept;
 
 private:
   // build.hpp
@@ -174,6 +177,7 @@ private:
   T min_contact_radius() const noexcept;
   T stable_step() const;
   // bonds.hpp
+  void rotations();
   void bond_forces();
   // block_contacts.hpp
   void contact_forces();
@@ -195,6 +199,7 @@ private:
   scene::Particles<T> p_;
   std::vector<T> mass_phys_;
   std::vector<Vec3<T>> inertia_phys_;
+  std::vector<Mat3<T>> rot_; ///< each block's rotation matrix on this step (orientation fixed until the leapfrog)
   std::vector<BondLaw<T>> laws_;
   scene::Interactions<T, BondState<T>> bonds_;
   scene::Interactions<T, ContactState<T>> contacts_;
