@@ -40,7 +40,8 @@ template <class T> void Rubble<T>::bond_forces() {
     std::array<Vec3<T>, 4> at;
     std::array<Vec3<T>, 4> force;
     Vec3<T> centre = Vec3<T>::Zero(), total = Vec3<T>::Zero();
-    const T cap = mat_.compressive * f.area / T(4); // C_x on the point's share of the face [N]
+    const T share = f.area / T(4);  // each point's share of the face [m^2]
+    const T cap = mat_.compressive * f.area / T(4); // C_x on that share [N]
     int failed = 0;
     for (int q = 0; q < 4; ++q) {
       const Vec3<T> ai = p_.position[i] + Ri * f.points[std::size_t(q)].arm_i;
@@ -58,10 +59,10 @@ template <class T> void Rubble<T>::bond_forces() {
       const Vec3<T> dt = d - dn * n;
       const T dtn = dt.norm();
       T& closure = s.closure[std::size_t(q)];
-      CohesiveBondResult<T> r = law.update(st, Vec3<T>(dtn, T(0), dn - closure), f.area / T(4));
+      CohesiveBondResult<T> r = law.update(st, Vec3<T>(dtn, T(0), dn - closure), share);
       if (r.status != Status::ok) continue; // non-finite pose: no force, state kept
       if (opt_.crushing && r.force[2] < -cap) { // the bulk yields in compression at C_x (perfectly plastic)
-        const T elastic = -cap / (law.compression_stiffness() * f.area / T(4));
+        const T elastic = -cap / (law.compression_stiffness() * share); // (k A)/4 == k (A/4): a power of 2
         const T next = dn - elastic;
         s.crushed += cap * (closure - next); // closure only grows more negative here
         closure = next;

@@ -37,6 +37,7 @@ struct Outcome {
   std::array<Stats, panel_count> line_load{};      ///< [kN/m]
   std::size_t blocks = 0, fine_blocks = 0, bonds = 0, bonds_left = 0, eroded = 0;
   double dt = 0, simulated = 0, wall = 0, dissipated = 0;
+  double step_wall = 0; ///< [s] of the step loop alone (no build, no writing after it)
   double mean_drift_speed = 0; ///< of the free blocks at the end [m/s]
   double crushed = 0; ///< crushing dissipation, bonds and structure [J]
   long steps = 0;
@@ -185,6 +186,7 @@ template <class T> Outcome run(const Config& c, bool write) {
   };
   scene::Progress progress("rubble " + c.sim, !c.quiet);
   PanelSampler<T> sampler(deg(T(event(c.event).drift_direction_deg)), o.dt);
+  const auto step_start = std::chrono::steady_clock::now();
   for (long n = 0; n < total_steps; ++n) {
     if (double(rubble.time()) >= next_vtk - 1e-12 && vtk_every > 0) {
       snapshot();
@@ -198,6 +200,7 @@ template <class T> Outcome run(const Config& c, bool write) {
                           std::to_string(rubble.bonds()));
     if (write && scene::interrupted()) break;
   }
+  o.step_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - step_start).count();
   progress.finish();
   snapshot();
   close_outcome(rubble, o);

@@ -59,8 +59,9 @@ TEST_CASE("a tiny run writes summary.json, history.csv, vtk/ and the pictures", 
   nlohmann::json j;
   std::ifstream(dir / "summary.json") >> j;
   for (const char* key : {"event", "sim", "blocks", "bonds", "simulated_time_s", "peak_force_mn", "mean_force_mn",
-                          "std_force_mn", "panels", "wall_time_s"})
+                          "std_force_mn", "panels", "wall_time_s", "ns_per_block_step"})
     CHECK(j.contains(key));
+  CHECK(j["ns_per_block_step"].get<double>() > 0); // the steps took time
   CHECK(j["sim"] == "1-1");
   CHECK(j["simulated_time_s"].get<double>() == Approx(0.3).margin(0.01));
   CHECK(j["panels"].size() == 9);
