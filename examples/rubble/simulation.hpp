@@ -18,8 +18,8 @@
 // forces (drag, mass damping) use the ground velocity v + V e_y.
 //
 // Order of one step (fixed, so 1 thread == 2 threads bit for bit):
-//   forces reset; each block's rotation matrix; bonds (parallel over bonds); contacts (parallel over pairs); assembly per
-//   block in ascending interaction order; structure, hydro, mass damping (parallel over blocks,
+//   forces reset; each block's rotation matrix; bonds (parallel over bonds); contacts (parallel
+//   over pairs); assembly per block in ascending interaction order; structure, hydro, mass damping (parallel over blocks,
 //   each writing its own slot); panel sums in block order; leapfrog; failed bonds dropped; the
 //   contact list rebuilt when a block has moved half the search margin or a bond has failed.
 //
