@@ -19,9 +19,10 @@
 //
 // Order of one step (fixed, so 1 thread == 2 threads bit for bit):
 //   forces reset; each block's rotation matrix; bonds (parallel over bonds); contacts (parallel
-//   over pairs); assembly per block in ascending interaction order; structure, hydro, mass damping (parallel over blocks,
-//   each writing its own slot); panel sums in block order; leapfrog; failed bonds dropped; the
-//   contact list rebuilt when a block has moved half the search margin or a bond has failed.
+//   over pairs); assembly per block in ascending interaction order; structure, hydro, mass
+//   damping (parallel over blocks, each writing its own slot); panel sums in block order;
+//   leapfrog; failed bonds dropped; the contact list rebuilt when a block has moved half the
+//   search margin or a bond has failed.
 //
 // This file declares the scene and its step; the jobs of a step have a file each (README.md,
 // "Files"), included at the end.
