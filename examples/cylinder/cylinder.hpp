@@ -46,6 +46,7 @@ struct Options {
   T neck_ratio = 0.8;                 // hyperboloid neck radius / end radius [-]
   std::uint64_t seed = 1;
   int cell_spheres = 2000;            // spheres in the periodic packing cell (Yade spheresInCell)
+  T packing_fraction = scene::yade_cell_fraction<T>; // solid fraction of that cell [-]
   std::string packing;                // import `x y z r` instead of generating
   int packing_axis = -1;              // axis of an imported packing (-1: longest extent)
   T interaction_factor = 1.5;         // bonds on the first step within factor (r1 + r2) [-]
@@ -130,7 +131,7 @@ inline scene::Shape<T> shape_of(const Options& o) {
 
 inline std::vector<scene::Sphere<T>> specimen(const Options& o) {
   if (!o.packing.empty()) return scene::to_specimen_frame(scene::read_packing<T>(o.packing), o.packing_axis);
-  return scene::fill_shape(shape_of(o), o.radius, o.spread, o.seed, o.cell_spheres);
+  return scene::fill_shape(shape_of(o), o.radius, o.spread, o.seed, o.cell_spheres, o.packing_fraction);
 }
 
 /// The CPM material of the options (seed 002 eq 9 and 10 where not given).

@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
   app.add_option("--neck-ratio", o.neck_ratio, "hyperboloid neck radius / end radius [-]")->check(CLI::Range(0.05, 0.99))->capture_default_str();
   app.add_option("--seed", o.seed, "packing seed")->capture_default_str();
   app.add_option("--cell-spheres", o.cell_spheres, "spheres in the periodic packing cell [-]")->check(CLI::Range(50, 10000000))->capture_default_str();
+  app.add_option("--packing-fraction", o.packing_fraction, "solid fraction of the periodic packing cell [-] (default: Yade's randomDensePack cell)")->check(CLI::Range(0.05, 0.66))->capture_default_str();
   app.add_option("--packing", o.packing, "read the specimen from a file, one sphere a line 'x y z r' [m] (yade.export.text)")->check(CLI::ExistingFile);
   app.add_option("--packing-axis", o.packing_axis, "loading axis of an imported packing: 0, 1, 2 (default: longest extent)")->check(CLI::Range(0, 2));
   app.add_option("--export-packing", export_packing, "write the specimen as 'x y z r' (for ymport.text) and continue");

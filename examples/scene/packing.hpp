@@ -180,33 +180,58 @@ template <class T> PeriodicBox<T> covering_box(const Shape<T>& shape) {
   return b;
 }
 
-/// Fills a shape as Yade's randomDensePack(spheresInCell = n) does: one random dense periodic
-/// cube of about `cell_spheres` spheres, repeated over the shape's bounding box, then carved.
-/// Cost grows with the cell, not with the specimen, so a million-particle specimen is cheap.
+/// Solid fraction of Yade's compacted periodic cell in pack.randomDensePack (spheresInCell > 0,
+/// rRelFuzz = 0): PeriIsoCompressor with friction angle 0.5 rad stops at a random loose packing
+/// of frictional spheres, well below the frictionless 0.62-0.64. Mean of Yade 2023.02a's cells
+/// over 10 packings (tests/data/yade/packing_stats.json, bench/yade_packing_stats.sh).
+template <class T> inline constexpr T yade_cell_fraction = T(0.548);
+
+/// Repeats one periodic cell (lower corner at 0, `cell` its size) over the shape's covering box
+/// and keeps the spheres wholly inside the shape (Yade's SpherePack.cellFill, then
+/// filterSpherePack with the shape as predicate).
 template <class T>
-std::vector<Sphere<T>> fill_shape(const Shape<T>& shape, T radius, T spread, std::uint64_t seed, int cell_spheres = 2000,
-                                  T fraction = T(0.62), PackingReport* report = nullptr) {
-  check::require(cell_spheres >= 50, "spheres in cell", cell_spheres, "[50, inf)");
-  const T mean_volume = T(4) / T(3) * std::numbers::pi_v<T> * radius * radius * radius * (T(1) + spread * spread);
-  const T side = std::cbrt(T(cell_spheres) * mean_volume / fraction);
-  PeriodicBox<T> cell;
-  cell.lo.setZero();
-  cell.size.setConstant(side);
-  const auto unit = random_dense_packing(cell, radius, spread, seed, fraction, report);
+std::vector<Sphere<T>> tile_and_carve(const std::vector<Sphere<T>>& unit, const Vec3<T>& cell, const Shape<T>& shape) {
   const PeriodicBox<T> cover = covering_box(shape);
   std::array<int, 3> reps{};
-  for (int a = 0; a < 3; ++a) reps[std::size_t(a)] = int(std::ceil(cover.size[a] / side));
+  for (int a = 0; a < 3; ++a) reps[std::size_t(a)] = int(std::ceil(cover.size[a] / cell[a]));
   std::vector<Sphere<T>> out;
   for (int i = 0; i < reps[0]; ++i)
     for (int j = 0; j < reps[1]; ++j)
       for (int k = 0; k < reps[2]; ++k) {
-        const Vec3<T> offset = cover.lo + side * Vec3<T>(T(i), T(j), T(k));
+        const Vec3<T> offset = cover.lo + cell.cwiseProduct(Vec3<T>(T(i), T(j), T(k)));
         for (const auto& s : unit) {
           const Sphere<T> q{s.centre + offset, s.radius};
           if (shape.contains(q.centre, q.radius)) out.push_back(q);
         }
       }
   return out;
+}
+
+/// The periodic cell Yade's randomDensePack(spheresInCell = n) compacts for a shape: the
+/// proportions of the shape's bounding box (keepProportions), each side at least 8 radii,
+/// holding about `cell_spheres` spheres at solid fraction `fraction`.
+template <class T> Vec3<T> packing_cell(const Shape<T>& shape, T radius, T spread, int cell_spheres, T fraction) {
+  const T mean_volume = T(4) / T(3) * std::numbers::pi_v<T> * radius * radius * radius * (T(1) + spread * spread);
+  const Vec3<T> dim = covering_box(shape).size;
+  const T scale = std::cbrt(T(cell_spheres) * mean_volume / fraction / dim.prod());
+  return (scale * dim).cwiseMax(Vec3<T>::Constant(T(8) * radius * (T(1) + spread)));
+}
+
+/// Fills a shape as Yade's randomDensePack(spheresInCell = n) does: one random dense periodic
+/// cell of about `cell_spheres` spheres (packing_cell), repeated over the shape's bounding box,
+/// then carved. The cell is grown to Yade's solid fraction by random_dense_packing instead of
+/// Yade's frictional isotropic compaction: at the same fraction the specimen's porosity,
+/// particles per volume and bonds per particle at factor 1.5 agree with Yade's within about 1 %
+/// (tests/scene/packing_yade.cpp), at a thirtieth of the cost. Cost grows with the cell, not
+/// with the specimen, so a million-particle specimen is cheap.
+template <class T>
+std::vector<Sphere<T>> fill_shape(const Shape<T>& shape, T radius, T spread, std::uint64_t seed, int cell_spheres = 2000,
+                                  T fraction = yade_cell_fraction<T>, PackingReport* report = nullptr) {
+  check::require(cell_spheres >= 50, "spheres in cell", cell_spheres, "[50, inf)");
+  PeriodicBox<T> cell;
+  cell.lo.setZero();
+  cell.size = packing_cell(shape, radius, spread, cell_spheres, fraction);
+  return tile_and_carve(random_dense_packing(cell, radius, spread, seed, fraction, report), cell.size, shape);
 }
 
 /// Porosity of a specimen: 1 - (volume of the spheres) / (volume of the shape).
