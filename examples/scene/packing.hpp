@@ -183,8 +183,8 @@ template <class T> PeriodicBox<T> covering_box(const Shape<T>& shape) {
 /// Solid fraction of Yade's compacted periodic cell in pack.randomDensePack (spheresInCell > 0,
 /// rRelFuzz = 0): PeriIsoCompressor with friction angle 0.5 rad stops at a random loose packing
 /// of frictional spheres, well below the frictionless 0.62-0.64. Mean of Yade 2023.02a's cells
-/// over 10 packings (tests/data/yade/packing_stats.json, bench/yade_packing_stats.sh).
-template <class T> inline constexpr T yade_cell_fraction = T(0.548);
+/// over 10 packings, 0.545-0.569 (tests/data/yade/packing_stats.json, bench/yade_packing_stats.sh).
+template <class T> inline constexpr T yade_cell_fraction = T(0.553);
 
 /// Repeats one periodic cell (lower corner at 0, `cell` its size) over the shape's covering box
 /// and keeps the spheres wholly inside the shape (Yade's SpherePack.cellFill, then

@@ -69,11 +69,11 @@ TEMPLATE_TEST_CASE("carved specimen lies inside its shape with a plausible poros
   const auto s = fill_shape(shape, T(1e-3), T(0), 5, 300);
   REQUIRE(s.size() > 300);
   for (const auto& q : s) CHECK(shape.contains(q.centre, q.radius));
-  // a 0.62 cell carved by whole spheres loses a shell about one radius thick: between the cell
-  // value and a ~45% loss of the fraction for a specimen only 10 diameters across
-  const T phi = porosity(s, shape);
-  CHECK(phi > T(0.38));
-  CHECK(phi < T(0.60));
+  // a cell carved by whole spheres loses a shell about one radius thick: the solid fraction is
+  // between the cell's and a ~45% loss of it for a specimen only 10 diameters across
+  const T phi = porosity(s, shape), cell = yade_cell_fraction<T>;
+  CHECK(phi > 1 - cell);
+  CHECK(phi < 1 - T(0.55) * cell);
   // Yade's first-step bonding at factor 1.5: every pair closer than 1.5 (ri + rj), none farther
   const auto bonds = bond_pairs(s, T(1.5));
   const double per_particle = 2.0 * double(bonds.size()) / double(s.size());
