@@ -1,12 +1,14 @@
 # Yade half of bench/yade_side_by_side.sh: seed 002's ice CPM parameters on a hyperboloid
 # packed by randomDensePack, exported as 'x y z r', then Yade's uniaxial tension and
 # compression (UniaxialStrainer, as examples/concrete/uniax.py) on that packing.
-# Run: yade -j1 -n -x bench/yade_uniax.py OUTDIR LENGTH NECK_RATIO RADIUS
+# Run: yade -j1 -n -x bench/yade_uniax.py OUTDIR LENGTH NECK_RATIO RADIUS [SEED]
+# (SEED: randomDensePack's seed; default -1, a new packing every run)
 # Writes OUTDIR/packing.txt and OUTDIR/yade_{tension,compression}.json.
 import json, math, sys, time
 from yade import pack, export, ymport, utils
 
 out, L, neck, r = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
+seed = int(sys.argv[5]) if len(sys.argv) > 5 else -1
 E, ratio, phi, eps0, duct = 1.8e9, 0.65, math.radians(6), 1e-3, 1.1
 sigmaT = E * eps0 * math.tan(phi)                        # seed 002 eq 10
 rho = 276742 * r + 1733.6                                 # seed 002 eq 9
@@ -18,7 +20,7 @@ def material():
 
 mat = material()
 sp = pack.randomDensePack(pack.inHyperboloid((0, 0, -.5 * L), (0, 0, .5 * L), R, neck * R),
-                          spheresInCell=2000, radius=r, returnSpherePack=True)
+                          spheresInCell=2000, radius=r, seed=seed, returnSpherePack=True)
 sp.toSimulation(material=mat)
 export.text(out + '/packing.txt')
 

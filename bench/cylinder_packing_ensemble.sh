@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# icefrac-cylinder on its own packings of seed 002's hyperboloid (100 mm, neck ratio 0.8,
+# r = 1.5 mm), several packing seeds, tension and compression peaks with their mean and spread;
+# optionally Yade's uniaxial test on its own randomDensePack packings of the same specimen
+# (bench/yade_uniax.py, one packing per Yade seed; ~15 min per packing on 1 thread).
+#   bench/cylinder_packing_ensemble.sh [BUILD_DIR] [SEEDS...]      (default: build/release 1 2 3)
+#   MODES="tension compression" (default both), YADE_SEEDS="1 2" (default none), OUT=dir
+# Runs one at a time at low priority; a finished run (summary.json present) is reused.
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+build="${1:-$here/../build/release}"
+shift || true
+seeds=("$@")
+[ ${#seeds[@]} -gt 0 ] || seeds=(1 2 3)
+read -r -a modes <<< "${MODES:-tension compression}"
+read -r -a yade_seeds <<< "${YADE_SEEDS:-}"
+driver="$build/examples/icefrac-cylinder"
+[ -x "$driver" ] || { echo "build icefrac-cylinder first: $driver"; exit 1; }
+out="${OUT:-/tmp/icefrac-packing-ensemble}"
+mkdir -p "$out"
+for mode in "${modes[@]}"; do
+  for s in "${seeds[@]}"; do
+    d="$out/icefrac_${mode}_$s"
+    [ -s "$d/summary.json" ] && continue
+    echo "== icefrac-cylinder hyperboloid-$mode, packing seed $s"
+    OMP_NUM_THREADS=1 nice -n 10 "$driver" --mode "hyperboloid-$mode" --length 0.1 --neck-ratio 0.8 --seed "$s" \
+      --threads 1 --vtk-every 0 --quiet --out "$d" > "$d.log" 2>&1 || { echo "failed, see $d.log"; exit 1; }
+  done
+done
+for s in "${yade_seeds[@]}"; do
+  d="$out/yade_$s"
+  [ -s "$d/yade_compression.json" ] && continue
+  command -v yade >/dev/null || { echo "yade is not installed (apt-get install yade)"; exit 1; }
+  mkdir -p "$d"
+  echo "== Yade randomDensePack seed $s, uniaxial tension and compression"
+  OMP_NUM_THREADS=1 nice -n 10 yade -j1 -n -x "$here/yade_uniax.py" "$d" 0.1 0.8 1.5e-3 "$s" > "$d/yade.log" 2>&1
+done
+python3 - "$out" <<'PY'
+import glob, json, statistics, sys
+out = sys.argv[1]
+def table(name, files, key):
+    rows = [json.load(open(f)) for f in sorted(files)]
+    if not rows:
+        return
+    v = [r[key] * 1e-6 for r in rows]
+    sd = statistics.stdev(v) if len(v) > 1 else float("nan")
+    print(f"| {name} | {len(v)} | {statistics.fmean(v):.4f} | {sd:.4f} | {min(v):.4f} .. {max(v):.4f} | "
+          f"{statistics.fmean(r['particles'] for r in rows):.0f} | {statistics.fmean(r['bonds'] for r in rows):.0f} |")
+print("| peak stress [MPa] | packings | mean | std | range | particles | bonds |")
+print("|---|---|---|---|---|---|---|")
+for mode in ("tension", "compression"):
+    table(f"icefrac, own packings, {mode}", glob.glob(f"{out}/icefrac_{mode}_*/summary.json"), "peak_stress_pa")
+    table(f"Yade, own packings, {mode}", glob.glob(f"{out}/yade_*/yade_{mode}.json"), "peak_stress_pa")
+PY
