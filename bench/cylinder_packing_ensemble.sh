@@ -5,6 +5,8 @@
 # (bench/yade_uniax.py, one packing per Yade seed; ~15 min per packing on 1 thread).
 #   bench/cylinder_packing_ensemble.sh [BUILD_DIR] [SEEDS...]      (default: build/release 1 2 3)
 #   MODES="tension compression" (default both), YADE_SEEDS="1 2" (default none), OUT=dir
+#   STATS_ONLY=1: only the packings' statistics (one step per run) for both specimens, next to
+#   Yade's in tests/data/yade/packing_stats.json
 # Runs one at a time at low priority; a finished run (summary.json present) is reused.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -18,6 +20,28 @@ driver="$build/examples/icefrac-cylinder"
 [ -x "$driver" ] || { echo "build icefrac-cylinder first: $driver"; exit 1; }
 out="${OUT:-/tmp/icefrac-packing-ensemble}"
 mkdir -p "$out"
+if [ -n "${STATS_ONLY:-}" ]; then
+  for s in "${seeds[@]}"; do
+    OMP_NUM_THREADS=1 "$driver" --mode compression --seed "$s" --max-steps 1 --threads 1 --vtk-every 0 --quiet --out "$out/stats_cylinder_$s" > /dev/null
+    OMP_NUM_THREADS=1 "$driver" --mode hyperboloid-tension --length 0.1 --neck-ratio 0.8 --seed "$s" --max-steps 1 --threads 1 \
+      --vtk-every 0 --quiet --out "$out/stats_hyperboloid_$s" > /dev/null
+  done
+  python3 - "$out" "$here/../tests/data/yade/packing_stats.json" "${seeds[@]}" <<'PY'
+import json, statistics, sys
+out, yade, seeds = sys.argv[1], json.load(open(sys.argv[2])), sys.argv[3:]
+print("| specimen | quantity | icefrac (mean +- std) | Yade (mean +- std) | icefrac / Yade |")
+print("|---|---|---|---|---|")
+for shape in ("hyperboloid", "cylinder"):
+    runs = [json.load(open(f"{out}/stats_{shape}_{s}/summary.json")) for s in seeds]
+    y, v = yade["shapes"][shape], yade["shapes"][shape]["specimen_volume_m3"]
+    ours = {"porosity": [r["porosity"] for r in runs], "particles_per_m3": [r["particles"] / v for r in runs],
+            "bonds_per_particle": [r["bonds"] / r["particles"] for r in runs]}
+    for k, a in ours.items():
+        m, s = statistics.fmean(a), statistics.stdev(a) if len(a) > 1 else 0.0
+        print(f"| {shape} | {k} | {m:.5g} +- {s:.2g} | {y['mean'][k]:.5g} +- {y['std'][k]:.2g} | {m / y['mean'][k]:.4f} |")
+PY
+  exit 0
+fi
 for mode in "${modes[@]}"; do
   for s in "${seeds[@]}"; do
     d="$out/icefrac_${mode}_$s"
