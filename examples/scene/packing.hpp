@@ -221,7 +221,7 @@ template <class T> Vec3<T> packing_cell(const Shape<T>& shape, T radius, T sprea
 /// cell of about `cell_spheres` spheres (packing_cell), repeated over the shape's bounding box,
 /// then carved. The cell is grown to Yade's solid fraction by random_dense_packing instead of
 /// Yade's frictional isotropic compaction: at the same fraction the specimen's porosity,
-/// particles per volume and bonds per particle at factor 1.5 agree with Yade's within about 1 %
+/// particles per volume and bonds per particle at factor 1.5 agree with Yade's within 1.2 %
 /// (tests/scene/packing_yade.cpp), at a thirtieth of the cost. Cost grows with the cell, not
 /// with the specimen, so a million-particle specimen is cheap.
 template <class T>
