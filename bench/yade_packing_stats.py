@@ -2,7 +2,8 @@
 # bench/yade_uniax.py) on one specimen and one seed: solid fraction of the specimen and of the
 # compacted periodic cell, particles per volume, bonds per particle within 1.5 (r1 + r2)
 # (Yade's CPM interactionDetectionFactor on the first step), radius distribution.
-# Run: yade -j1 -n -x bench/yade_packing_stats.py OUT.json SHAPE SEED
+# Run: yade -j1 -n -x bench/yade_packing_stats.py OUT.json SHAPE SEED [PACKING.txt]
+# (PACKING.txt: also write the specimen as 'x y z r', for icefrac-cylinder --packing)
 #   SHAPE: hyperboloid (seed 002: L = 0.1 m, end radius L/4, neck ratio 0.8) or
 #          cylinder (50 x 50 mm); element radius 1.5e-3 m (both drivers' default).
 import json, math, os, pickle, sqlite3, sys, tempfile, time
@@ -39,6 +40,11 @@ t0 = time.time()
 sp = pack.randomDensePack(pred, radius=r, spheresInCell=cell_spheres, rRelFuzz=0, seed=seed, memoizeDb=db,
                           returnSpherePack=True)
 wall = time.time() - t0
+if len(sys.argv) > 4:
+    with open(sys.argv[4], 'w') as f:
+        f.write('#format x_y_z_r\n')
+        for x, rr in sp:
+            f.write('%.17g %.17g %.17g %.17g\n' % (x[0], x[1], x[2], rr))
 c = numpy.array([[float(x) for x in s[0]] for s in sp])
 rad = numpy.array([float(s[1]) for s in sp])
 n = len(rad)
