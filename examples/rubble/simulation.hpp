@@ -18,10 +18,11 @@
 // forces (drag, mass damping) use the ground velocity v + V e_y.
 //
 // Order of one step (fixed, so 1 thread == 2 threads bit for bit):
-//   forces reset; bonds (parallel over bonds); contacts (parallel over pairs); assembly per
-//   block in ascending interaction order; structure, hydro, mass damping (parallel over blocks,
-//   each writing its own slot); panel sums in block order; leapfrog; failed bonds dropped; the
-//   contact list rebuilt when a block has moved half the search margin or a bond has failed.
+//   forces reset; each block's rotation matrix; bonds (parallel over bonds); contacts (parallel
+//   over pairs); assembly per block in ascending interaction order; structure, hydro, mass
+//   damping (parallel over blocks, each writing its own slot); panel sums in block order;
+//   leapfrog; failed bonds dropped; the contact list rebuilt when a block has moved half the
+//   search margin or a bond has failed.
 //
 // This file declares the scene and its step; the jobs of a step have a file each (README.md,
 // "Files"), included at the end.
@@ -104,6 +105,7 @@ public:
   // --- the run ---
   void step() {
     scene::reset_forces(p_);
+    rotations();
     bond_forces();
     contact_forces();
     body_forces();
@@ -166,6 +168,8 @@ public:
   /// Buoyancy, drag and gravity of block q in its current pose (seed 001 eq 18-20 on the 8
   /// corner nodes): force [N] and torque about the centre [N m].
   std::pair<Vec3<T>, Vec3<T>> hydro(std::size_t q) const noexcept; // body_forces.hpp
+  /// hydro() with block q's rotation matrix R given.
+  std::pair<Vec3<T>, Vec3<T>> hydro(std::size_t q, const Mat3<T>& R) const noexcept;
 
 private:
   // build.hpp
@@ -174,6 +178,7 @@ private:
   T min_contact_radius() const noexcept;
   T stable_step() const;
   // bonds.hpp
+  void rotations();
   void bond_forces();
   // block_contacts.hpp
   void contact_forces();
@@ -195,6 +200,7 @@ private:
   scene::Particles<T> p_;
   std::vector<T> mass_phys_;
   std::vector<Vec3<T>> inertia_phys_;
+  std::vector<Mat3<T>> rot_; ///< each block's rotation matrix on this step (orientation fixed until the leapfrog)
   std::vector<BondLaw<T>> laws_;
   scene::Interactions<T, BondState<T>> bonds_;
   scene::Interactions<T, ContactState<T>> contacts_;
