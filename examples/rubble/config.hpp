@@ -27,8 +27,9 @@ struct Config {
   double length = 6 * lighthouse_diameter; ///< [m]
   double mass_scaling = -1;
   double dt_safety = 0.5;
-  double scatter = 0;
+  double scatter = -1;       ///< < 0: 0, or ensemble_scatter with --ensemble
   unsigned long long seed = 1;
+  int ensemble = 0;          ///< > 0: that many runs, seeds seed .. seed + ensemble - 1
   int intfail = 4;
   bool no_structure = false;
   int threads = 0;
@@ -36,6 +37,12 @@ struct Config {
   double vtk_interval = -1; ///< [s]; 0: none; < 0: about 10 snapshots
   bool quiet = false;
 };
+
+/// The bond strength scatter of an ensemble unless --scatter sets one: the factor is uniform in
+/// [0.9, 1.1], so the mean strength stays the paper's while each seed draws its own weakest faces,
+/// which is all it takes to move the first crack (a smaller scatter than the 20-30 % coefficient
+/// of variation of measured sea-ice strength, so the ensemble stays the paper's material).
+inline constexpr double ensemble_scatter = 0.1;
 
 /// Fills the preset's values into every option the user left unset. Both presets use the
 /// paper's fine blocks (200 mm in plan, n_z = h / element_z layers: section 4) where the
@@ -61,6 +68,7 @@ inline void apply_preset(Config& c) {
     if (c.fine_depth < 0) c.fine_depth = ev.drift_speed * c.duration + 2;
   }
   if (c.sim.empty()) c.sim = std::string(default_simulation(c.event));
+  if (c.scatter < 0) c.scatter = c.ensemble > 0 ? ensemble_scatter : 0;
 }
 
 /// The options of icefrac-rubble, bound to c.
@@ -82,8 +90,12 @@ inline void add_options(CLI::App& app, Config& c) {
   app.add_option("--length", c.length, "field length along the drift [m] (6D)")->check(CLI::Range(1e-6, 1e6));
   app.add_option("--mass-scaling", c.mass_scaling, "inertial / physical mass (>= 1)")->check(CLI::Range(1.0, 1e6));
   app.add_option("--dt-safety", c.dt_safety, "fraction of the stable time step")->check(CLI::Range(1e-3, 0.99));
-  app.add_option("--scatter", c.scatter, "bond strengths scaled by U[1-s, 1+s]")->check(CLI::Range(0.0, 0.99));
-  app.add_option("--seed", c.seed, "random seed of the scatter");
+  app.add_option("--scatter", c.scatter, "bond strengths scaled by U[1-s, 1+s] (default 0, or 0.1 with --ensemble)")->check(CLI::Range(0.0, 0.99));
+  app.add_option("--seed", c.seed, "random seed of the scatter (with --ensemble: the first member's)");
+  app.add_option("--ensemble", c.ensemble,
+                 "run this many seeds (--seed, --seed + 1, ...) of the bond strength scatter (default 0.1 with this "
+                 "option) and write their mean and std to summary.json, each run to seed_<seed>/")
+      ->check(CLI::Range(1, 1000));
   app.add_option("--intfail", c.intfail, "failed points (of 4) that delete a bond")->check(CLI::Range(1, 4));
   app.add_flag("--no-structure", c.no_structure, "remove the lighthouse (the field drifts freely)");
   app.add_option("--threads", c.threads, "OpenMP threads (0: the default)")->check(CLI::Range(0.0, 1e6));

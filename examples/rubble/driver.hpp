@@ -3,6 +3,7 @@
 // directly. The jobs have a file each: config.hpp (options and presets), run.hpp (the run loop,
 // 50 Hz sampling, statistics), report.hpp (summary.json, pictures, the comparison table).
 #include "config.hpp"
+#include "ensemble.hpp"
 #include "report.hpp"
 #include "run.hpp"
 
@@ -11,6 +12,18 @@
 #include <iostream>
 
 namespace icefrac::rubble {
+
+/// --ensemble N: the members, then the ensemble's summary.json, pictures and table.
+inline scene::ExitCode run_ensemble_cli(const Config& c) {
+  const std::vector<Outcome> members = run_ensemble(c, c.ensemble);
+  const EnsembleStatistics e = ensemble_statistics(members);
+  write_ensemble_summary(c, members, e);
+  write_ensemble_pictures(c, e);
+  std::cout << "icefrac-rubble: event " << event(c.event).id << ", sim " << c.sim << ", " << members.size()
+            << " seeds from " << c.seed << " (scatter " << c.scatter << "), run folder " << c.out << "\n\n"
+            << ensemble_table(c, e, members.size());
+  return scene::interrupted() ? scene::exit_interrupted : scene::exit_done;
+}
 
 /// The program: exit 0 on success, 2 on a bad option (one line naming it), 1 on a failed run,
 /// 130 when interrupted (scene/cli.hpp).
@@ -21,6 +34,7 @@ inline int run_cli(int argc, const char* const* argv) {
   return scene::run_cli(app, argc, argv, [&] {
     apply_preset(c);
     check_simulation(c);
+    if (c.ensemble > 0) return run_ensemble_cli(c);
     const Outcome o = run<double>(c, true);
     write_summary<double>(c, o);
     write_pictures(c, o);

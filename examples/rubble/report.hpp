@@ -39,6 +39,8 @@ template <class T> void write_summary(const Config& c, const Outcome& o) {
   j["layers"] = c.layers;
   j["coarsening"] = c.coarsening;
   j["mass_scaling"] = c.mass_scaling;
+  j["scatter"] = c.scatter;
+  j["seed"] = c.seed;
   j["dt_s"] = o.dt;
   j["steps"] = o.steps;
   j["simulated_time_s"] = o.simulated;
