@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include <array>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <span>
@@ -146,7 +147,9 @@ inline void write_ensemble_pictures(const Config& c, const EnsembleStatistics& e
   const auto sim = find_simulation(c.sim);
   const MeasuredForce& m = measured_force[std::size_t(c.event - 1)];
   const PanelLineLoads& mp = measured_panels[std::size_t(c.event - 1)];
-  const std::string table = c.event == 1 ? "Tables 2, 10" : "Tables 3, 11";
+  const std::string table = c.event == 1 ? "Table 10" : "Table 11";
+  char scatter[32];
+  std::snprintf(scatter, sizeof scatter, "%g", c.scatter);
   {
     std::ofstream f(dir / "ensemble_force.csv");
     f << "statistic,icefrac_mean,icefrac_low,icefrac_high,measured,paper_cem\n";
@@ -162,8 +165,8 @@ inline void write_ensemble_pictures(const Config& c, const EnsembleStatistics& e
                    {fc, 1, 4, "mean + std", 1, 1, false, true}, {fc, 1, 5, "measured", 1, 1, true},
                    {fc, 1, 6, "paper CEM sim " + c.sim, 1, 1, true}},
                   dir / "ensemble_force",
-                  "P_t peak (1), mean (2), std (3), event " + std::to_string(c.event) + ", " +
-                      std::to_string(c.scatter) + " scatter, vs " + table,
+                  "P_t peak (1), mean (2), std (3), event " + std::to_string(c.event) + ", scatter " + scatter +
+                      ", vs " + table,
                   "statistic", "P_t [MN]");
   {
     std::ofstream f(dir / "ensemble_panels.csv");
