@@ -39,9 +39,8 @@ struct Config {
 };
 
 /// The bond strength scatter of an ensemble unless --scatter sets one: the factor is uniform in
-/// [0.9, 1.1], so the mean strength stays the paper's while each seed draws its own weakest faces,
-/// which is all it takes to move the first crack (a smaller scatter than the 20-30 % coefficient
-/// of variation of measured sea-ice strength, so the ensemble stays the paper's material).
+/// [0.9, 1.1] (std 5.8 %), so the mean strength stays the paper's while each seed draws its own
+/// weakest faces, which is what moves the first crack of the intact sheet.
 inline constexpr double ensemble_scatter = 0.1;
 
 /// Fills the preset's values into every option the user left unset. Both presets use the
