@@ -44,8 +44,10 @@ TEST_CASE("an ensemble's figures are the mean and std of its members', which dif
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("icefrac_rubble_ensemble_test_" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  // coarse blocks over 0.3 s: the wall reaches the front and breaks bonds in seconds (also
-  // under asan); this checks the bookkeeping of the ensemble, not the physics
+  // coarse blocks over 0.3 s (seconds, also under asan): the wall loads the front but breaks no
+  // bond yet; the scatter scales each face's strengths, and with them its bond stiffness
+  // T / (lambda_1 delta^F), so the members' records differ already. This checks the
+  // bookkeeping of the ensemble, not the physics
   const std::vector<std::string> scene{"--duration", "0.3", "--width", "8", "--length", "8", "--block", "0.76",
                                        "--layers", "1", "--coarsening", "2", "--quiet", "--threads", "1"};
   const int n = 3;
@@ -82,7 +84,8 @@ TEST_CASE("an ensemble's figures are the mean and std of its members', which dif
     for (const char* key : {"mean_kn_per_m", "max_kn_per_m", "std_kn_per_m"})
       check_spread(e["panels"][i][key], [i, key](const nlohmann::json& m) { return m["panels"][i][key].get<double>(); });
 
-  // the seeds differ: each member's P_t record is its own, so the peaks spread
+  // the seeds differ: each member's P_t record is its own, so the peaks spread (by about 1e-3
+  // relative here, far above the rounding of equal runs, which is zero: see the last check)
   CHECK(member[0]["peak_force_mn"] != member[1]["peak_force_mn"]);
   CHECK(member[1]["peak_force_mn"] != member[2]["peak_force_mn"]);
   CHECK(e["peak_force_mn"]["std"].get<double>() > 0);
