@@ -19,7 +19,7 @@ TEMPLATE_TEST_CASE("cohesive: a subnormal separation gives the linear elastic tr
   // pure modes: on the initial slope t = E_N d (mode I) or E_T d (mode II). The secant
   // t(lambda)/lambda is evaluated at a subnormal lambda_max, which keeps only the bits above
   // denorm_min (about 20 of float's 24 here): 1e-3 relative covers that, 4 min the products' rounding
-  for (const Vec3<T> d : {Vec3<T>(0, 0, T(64) * tiny), Vec3<T>(T(16) * tiny, 0, 0)}) {
+  for (const Vec3<T>& d : {Vec3<T>(0, 0, T(64) * tiny), Vec3<T>(T(16) * tiny, 0, 0)}) {
     const auto r = law.update(CohesiveState<T>{}, d);
     REQUIRE(r.status == Status::ok);
     const T tN = law.normal_stiffness() * d[2], tT = law.shear_stiffness() * d[0];
