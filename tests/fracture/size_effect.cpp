@@ -73,7 +73,8 @@ TEMPLATE_TEST_CASE("strength grows as size shrinks and stays finite at d -> 0", 
   using T = TestType;
   check_monotone_and_finite(ConstantStrength<T>::make(T(0.8e6)));
   check_monotone_and_finite(PowerLawStrength<T>::make(T(0.8e6), T(1), T(0.25), T(1e-6)));
-  check_monotone_and_finite(PowerLawStrength<T>::make(T(0.8e6), T(1), T(2), T(1e-3)));
+  // cap at 1 cm: 0.8 MPa (1e-2)^-2 = 8 GPa; the old 1 mm cap gave 800 GPa, above any solid's strength
+  check_monotone_and_finite(PowerLawStrength<T>::make(T(0.8e6), T(1), T(2), T(1e-2)));
   check_monotone_and_finite(BazantStrength<T>::make(T(0.8e6), T(0.5)));
   check_monotone_and_finite(LinearDrop<T>{T(1e6), T(1e3), T(1e5)});
 }
@@ -115,7 +116,9 @@ TEMPLATE_TEST_CASE("bad size-law parameters name themselves", "[size_effect][err
   names([&] { PowerLawStrength<T>::make(T(1), T(1), nan, T(1e-3)); }, "m");
   names([&] { PowerLawStrength<T>::make(T(1), T(1), inf, T(1e-3)); }, "m");
   names([&] { PowerLawStrength<T>::make(T(1), T(1), T(0.5), T(0)); }, "d_cap");
-  names([&] { PowerLawStrength<T>::make(T(1e6), T(1), T(40), T(1e-30)); }, "d_cap"); // overflows
+  names([&] { PowerLawStrength<T>::make(T(1e6), T(1), T(40), T(1e-3)); }, "m"); // beyond [0, 10]
+  // 1e6 (1e-9)^-10 = 1e96 Pa: past the strength range (and float's max) at the cap
+  names([&] { PowerLawStrength<T>::make(T(1e6), T(1), T(10), T(1e-9)); }, "d_cap");
   names([&] { BazantStrength<T>::make(T(1), T(-1)); }, "d_0");
   names([&] { BazantStrength<T>::make(inf, T(1)); }, "sigma_ref");
   names([&] { SizeDependentStrength<ConstantStrength<T>>::make(ConstantStrength<T>::make(T(1)), T(-1)); }, "d_min");

@@ -34,7 +34,7 @@
 // step is the growth of int_0^lambda_max t - lambda_max t/2 times the energy scale of the step's
 // direction: exact on proportional paths, first order in the change of direction otherwise.
 #include "icefrac/cohesive/tslc.hpp"
-#include "icefrac/core/error.hpp"
+#include "icefrac/core/range.hpp"
 #include "icefrac/core/status.hpp"
 #include "icefrac/core/tensor.hpp"
 
@@ -78,7 +78,9 @@ concept MixedModeLaw = requires(const M m, const CohesiveModes<T>& d, T c2, T s2
 template <class T> class PowerLawMixedMode {
 public:
   /// xmu [-] > 0, exponent of the power law (1: linear interaction, seed 001 used 1).
-  explicit PowerLawMixedMode(T xmu) : xmu_(xmu) { check::positive("XMU", xmu, "(0, inf) for the power law"); }
+  /// XMU [-] in [0.1, 100]: measured exponents are 1 to 2; (G/G_c)^XMU and its 1/XMU root under-
+  /// or overflow outside (a fuzzing finding: XMU = 2.2e-16, tests/fuzz/corpus/cohesive/regression-5).
+  explicit PowerLawMixedMode(T xmu) : xmu_(xmu) { check::closed("XMU", xmu, T(0.1), T(100), "[0.1, 100] for the power law"); }
   T exponent() const noexcept { return xmu_; }
 
   UltimateLengths<T> lengths(const CohesiveModes<T>& d, T c2, T s2) const noexcept { // seed 001 eq 9 (corrected)
@@ -103,7 +105,8 @@ private:
 template <class T> class BenzeggaghKenane {
 public:
   /// eta [-] > 0 (LS-DYNA: XMU = -eta).
-  explicit BenzeggaghKenane(T eta) : eta_(eta) { check::positive("eta", eta, "(0, inf) (XMU = -eta < 0)"); }
+  /// eta [-] in [0.1, 100] (measured: 1 to 3; XMU = -eta < 0).
+  explicit BenzeggaghKenane(T eta) : eta_(eta) { check::closed("eta", eta, T(0.1), T(100), "[0.1, 100] (XMU = -eta < 0)"); }
   T exponent() const noexcept { return eta_; }
 
   UltimateLengths<T> lengths(const CohesiveModes<T>& d, T c2, T s2) const noexcept { // seed 001 eq 9, B-K form
@@ -146,7 +149,8 @@ private:
     return tes;
   }
   static T checked_xmu(T xmu) {
-    check::require(std::isfinite(xmu) && xmu != T(0), "XMU", xmu, "non-zero: > 0 power law, < 0 Benzeggagh-Kenane");
+    check::require(std::isfinite(xmu) && std::abs(xmu) >= T(0.1) && std::abs(xmu) <= T(100), "XMU", xmu,
+                   "[-100, -0.1] Benzeggagh-Kenane or [0.1, 100] power law");
     return xmu;
   }
   int tes_;
@@ -198,10 +202,11 @@ public:
   /// Validates the parameters (ParameterError names the field) and caches delta^F per mode.
   CohesiveLaw(const CohesiveParameters<T>& p, Curve curve, Mix mix = Mix{T(1)})
       : curve_(std::move(curve)), mix_(std::move(mix)) {
-    check::positive("T", p.normal_strength, "(0, inf) Pa");
-    check::positive("S", p.shear_strength, "(0, inf) Pa");
-    check::positive("G_I", p.G_I, "(0, inf) J/m^2");
-    check::positive("G_II", p.G_II, "(0, inf) J/m^2");
+    // physical ranges (core/range.hpp)
+    range::strength("T", p.normal_strength);
+    range::strength("S", p.shear_strength);
+    range::fracture_energy("G_I", p.G_I);
+    range::fracture_energy("G_II", p.G_II);
     check::non_negative("STFSF", p.stfsf, "[0, inf)");
     const T A = curve_.area();
     modes_ = {p.normal_strength, p.shear_strength, p.G_I, p.G_II, A, p.G_I / (A * p.normal_strength),
@@ -209,6 +214,12 @@ public:
               T(1) / A, p.normal_strength / p.G_I, p.shear_strength / p.G_II};
     slope0_ = curve_.initial_slope();
     penalty_ = (T(1) + p.stfsf) * normal_stiffness();
+    // derived: the curve's area and slope, the failure separations and the stiffnesses they give
+    check::require(A > T(0) && A < T(1), "A_TSLC (of the curve)", A, "(0, 1)");
+    check::require(std::isfinite(slope0_) && slope0_ > T(0), "t'(0) (of the curve)", slope0_, "(0, inf)");
+    check::require(std::isfinite(penalty_) && std::isfinite(shear_stiffness()) && shear_stiffness() > T(0) &&
+                       normal_stiffness() > T(0),
+                   "STFSF", p.stfsf, "values whose stiffnesses (1 + STFSF) T t'(0) / delta^F are finite");
   }
 
   const CohesiveModes<T>& modes() const noexcept { return modes_; }
@@ -291,6 +302,12 @@ public:
       r.dissipated = dd > T(0) ? g * dd : T(0); // a difference of D may round below 0: never report it
     }
     r.state.lambda_max = lmax;
+    // a closing far beyond any contact's (the penalty times 1e306 m) overflows: refuse it
+    if (!(r.traction.allFinite() && std::isfinite(r.stored) && std::isfinite(r.dissipated))) {
+      r = CohesiveResult<T>{};
+      r.state = state;
+      r.status = Status::out_of_range;
+    }
     return r;
   }
 
@@ -299,7 +316,10 @@ public:
   CohesiveBondResult<T> update(const CohesiveState<T>& state, const Vec3<T>& separation, T area) const noexcept {
     const CohesiveResult<T> r = update(state, separation);
     if (!std::isfinite(area) || area < T(0)) return {state, Vec3<T>::Zero(), T(0), T(0), Status::non_finite_input};
-    return {r.state, area * r.traction, area * r.dissipated, area * r.stored, r.status};
+    const CohesiveBondResult<T> b{r.state, area * r.traction, area * r.dissipated, area * r.stored, r.status};
+    if (succeeded(r.status) && !(b.force.allFinite() && std::isfinite(b.dissipated) && std::isfinite(b.stored)))
+      return {state, Vec3<T>::Zero(), T(0), T(0), Status::out_of_range}; // the area times the traction overflows
+    return b;
   }
 
   /// Normalized energy dissipated on reaching lambda for the first time, int_0^lambda t - lambda t / 2:
