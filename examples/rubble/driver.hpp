@@ -23,7 +23,7 @@ inline scene::ExitCode run_ensemble_cli(const Config& c) {
   std::cout << "icefrac-rubble: event " << event(c.event).id << ", sim " << c.sim << ", " << members.size()
             << " seeds from " << c.seed << " (scatter " << c.scatter << "), run folder " << c.out << "\n\n"
             << ensemble_table(c, e, members.size());
-  return scene::interrupted() ? scene::ExitCode(scene::interrupt_exit_code()) : scene::exit_done;
+  return scene::interrupt_requested() ? scene::ExitCode(scene::interrupt_exit_code()) : scene::exit_done;
 }
 
 /// The program: exit 0 on success, 2 on a bad option (one line naming it), 1 on a failed run

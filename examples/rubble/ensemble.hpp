@@ -78,7 +78,7 @@ inline std::vector<Outcome> run_ensemble(const Config& c, int n) {
     members.push_back(run<double>(m, true));
     write_summary<double>(m, members.back());
     write_pictures(m, members.back());
-    if (scene::interrupted()) break;
+    if (scene::interrupt_requested()) break;
   }
   return members;
 }

@@ -24,7 +24,6 @@ inline void catch_interrupt() {
   std::signal(SIGTERM, detail::on_signal);
 }
 inline bool interrupt_requested() noexcept { return detail::interrupt_signal().load(std::memory_order_relaxed) != 0; }
-inline bool interrupted() noexcept { return interrupt_requested(); }
 /// The shell's code for the signal that stopped the run: 128 + its number (130 SIGINT, 143
 /// SIGTERM); 0 when none came.
 inline int interrupt_exit_code() noexcept {
