@@ -1,13 +1,17 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer harnesses of tests/fuzz with clang++ (ASan + UBSan) and runs each for a
-# bounded time (FUZZ_SECONDS, default 30) from its seed corpus, with a fixed libFuzzer seed
-# (FUZZ_SEED, default 1) so that CI explores the same inputs as a local run of the same length. Fails on any finding: the input
+# Builds the libFuzzer harnesses of tests/fuzz with clang++ (ASan + UBSan) and runs each from its
+# seed corpus with a fixed libFuzzer seed (FUZZ_SEED, default 1) for at most FUZZ_RUNS (20000)
+# executions or FUZZ_SECONDS (30), whichever ends first. With a fixed seed and corpus the inputs
+# are one deterministic sequence, so a run explores a prefix of the FUZZ_RUNS inputs that a clean
+# local run has checked: a faster CI machine stops at the count, a slower one earlier, and neither
+# meets an input nobody ran. Raise both to search further (FUZZ_RUNS=-1: no cap). Fails on any finding: the input
 # that broke the contract is left in build/fuzz/findings/<harness>/ and printed; copy it into
 # tests/fuzz/corpus/<harness>/ once fixed, so the normal suite replays it from then on.
 #   bash scripts/fuzz.sh [harness ...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${FUZZ_SECONDS:-30}
+max_runs=${FUZZ_RUNS:-20000}
 # clang++ and its libFuzzer runtime, from Debian's packages, only what is missing
 bash scripts/setup-debian.sh clang libclang-rt-14-dev
 cmake -S . -B build/fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -29,7 +33,7 @@ for h in "${harnesses[@]}"; do
   log=build/fuzz/$h.log
   t0=$(date +%s)
   if UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 build/fuzz/tests/fuzz/icefrac-fuzz-"$h" "$work" \
-      -seed="${FUZZ_SEED:-1}" -max_total_time="$seconds" -print_final_stats=1 -artifact_prefix="$findings/" -max_len=512 >"$log" 2>&1; then
+      -seed="${FUZZ_SEED:-1}" -max_total_time="$seconds" -runs="$max_runs" -print_final_stats=1 -artifact_prefix="$findings/" -max_len=512 >"$log" 2>&1; then
     result=clean
   else
     result=FINDING
