@@ -102,7 +102,7 @@ TEST_CASE("an ensemble's figures are the mean and std of its members', which dif
   fs::remove_all(dir);
 }
 
-TEST_CASE("--ensemble takes a count from 1", "[rubble][ensemble][cli]") {
+TEST_CASE("the ensemble option takes a count from 1", "[rubble][ensemble][cli]") {
   CHECK(run_rubble({"--ensemble", "0"}) == 2);
   CHECK(run_rubble({"--ensemble", "-3"}) == 2);
   CHECK(run_rubble({"--ensemble", "two"}) == 2);
