@@ -16,7 +16,8 @@
 //   C_ps = C - C e_zz (x) e_zz C / C_zzzz, with its zz row and column zero,
 // which for isotropic elasticity gives E/(1 - nu^2) and nu E/(1 - nu^2) in the x-y block.
 // Failure (NaN input, a tangent whose C_zzzz is not positive, no convergence in
-// max_iterations): the input state back and a Status that says why.
+// max_iterations, a condensed tangent that overflows: out_of_range): the input state back and a
+// Status that says why.
 #include "icefrac/core/error.hpp"
 #include "icefrac/core/status.hpp"
 #include "icefrac/core/tensor.hpp"
@@ -83,8 +84,14 @@ public:
       const T scale = std::max(scale0, r.state.stress.cwiseAbs().maxCoeff());
       const T slope = r.tangent(2, 2);
       if (std::abs(residual) <= tolerance_ * scale) { // sigma_zz = 0 to rounding
+        const Mat6<T> tangent = condensed(r.tangent);
+        if (!tangent.allFinite()) { // C e_zz (x) e_zz C overflowed: a tangent the scalar cannot hold
+          out.status = Status::out_of_range;
+          out.newton = k + 1;
+          return out;
+        }
         static_cast<UpdateResultWithTangent<T>&>(out) = r;
-        out.tangent = condensed(r.tangent);
+        out.tangent = tangent;
         out.state.stress[2] = T(0); // the rounding residual, removed
         out.strain_zz = de[2];
         out.newton = k + 1;
