@@ -41,9 +41,11 @@ for h in "${harnesses[@]}"; do
   fi
   elapsed=$(( $(date +%s) - t0 ))
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo '?')
-  # libFuzzer stops at its first finding, so this is 0 or 1 per run
-  found=$(find "$findings" -type f | wc -l)
-  echo "fuzz: $h: $runs executions, $elapsed s, $found findings ($result)"
+  # libFuzzer stops at its first finding, so this is 0 or 1 per run; slow-unit-* files are inputs
+  # that took over 10 s (kept to look at, not contract breaks)
+  found=$(find "$findings" -type f ! -name "slow-unit-*" | wc -l)
+  slow=$(find "$findings" -type f -name "slow-unit-*" | wc -l)
+  echo "fuzz: $h: $runs executions, $elapsed s, $found findings ($result), $slow slow inputs kept"
   if [ "$result" != clean ]; then
     grep -m3 -E 'contract broken|ERROR: |runtime error' "$log" || tail -5 "$log"
     ls "$findings"
