@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer harnesses of tests/fuzz with clang++ (ASan + UBSan) and runs each from its
-# seed corpus with a fixed libFuzzer seed (FUZZ_SEED, default 1) for at most FUZZ_RUNS (20000)
+# seed corpus with a fixed libFuzzer seed (FUZZ_SEED, default 1) for at most FUZZ_RUNS (200000)
 # executions or FUZZ_SECONDS (30), whichever ends first. With a fixed seed and corpus the inputs
 # are one deterministic sequence, so a run explores a prefix of the FUZZ_RUNS inputs that a clean
 # local run has checked: a faster CI machine stops at the count, a slower one earlier, and neither
@@ -11,7 +11,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${FUZZ_SECONDS:-30}
-max_runs=${FUZZ_RUNS:-20000}
+max_runs=${FUZZ_RUNS:-200000}
 # clang++ and its libFuzzer runtime, from Debian's packages, only what is missing
 bash scripts/setup-debian.sh clang libclang-rt-14-dev
 cmake -S . -B build/fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
