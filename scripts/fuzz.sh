@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer harnesses of tests/fuzz with clang++ (ASan + UBSan) and runs each from its
 # seed corpus with a fixed libFuzzer seed (FUZZ_SEED, default 1) for at most FUZZ_RUNS (200000)
-# executions or FUZZ_SECONDS (30), whichever ends first. With a fixed seed and corpus the inputs
-# are one deterministic sequence, so a run explores a prefix of the FUZZ_RUNS inputs that a clean
+# executions or FUZZ_SECONDS (30), whichever ends first. With a fixed seed and corpus, and
+# -use_cmp=0 (comparison tracing makes the mutations depend on addresses), the inputs are one
+# deterministic sequence (checked: two runs reach the same coverage and corpus), so a run explores a prefix of the FUZZ_RUNS inputs that a clean
 # local run has checked: a faster CI machine stops at the count, a slower one earlier, and neither
 # meets an input nobody ran. Raise both to search further (FUZZ_RUNS=-1: no cap). Fails on any finding: the input
 # that broke the contract is left in build/fuzz/findings/<harness>/ and printed; copy it into
@@ -33,7 +34,7 @@ for h in "${harnesses[@]}"; do
   log=build/fuzz/$h.log
   t0=$(date +%s)
   if UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 build/fuzz/tests/fuzz/icefrac-fuzz-"$h" "$work" \
-      -seed="${FUZZ_SEED:-1}" -max_total_time="$seconds" -runs="$max_runs" -print_final_stats=1 -artifact_prefix="$findings/" -max_len=512 >"$log" 2>&1; then
+      -seed="${FUZZ_SEED:-1}" -use_cmp=0 -max_total_time="$seconds" -runs="$max_runs" -print_final_stats=1 -artifact_prefix="$findings/" -max_len=512 >"$log" 2>&1; then
     result=clean
   else
     result=FINDING
