@@ -55,6 +55,13 @@ template <class T> std::pair<Footprint<T>, T> Rubble<T>::footprint(std::size_t q
 /// chord, behind the elastic spring; a block crushed through its extent is eroded (LS-DYNA's
 /// eroding contact). Returns true when q was eroded on this step.
 template <class T> bool Rubble<T>::structure_contact(std::size_t q) {
+  // a block farther from the axis than R plus its half diagonal cannot reach the wall: what the
+  // footprint would give then (depth < 0) without computing it
+  const T x = p_.position[q][0], y = p_.position[q][1] - structure_y_;
+  if (x * x + y * y > reach2_[q]) {
+    wall_springs_[q] = {};
+    return false;
+  }
   const auto [plan, H] = footprint(q);
   const WallCrush<T> w = crush_footprint(plan, field_.spec.structure_radius);
   T elastic = w.depth - crush_[q];
@@ -115,18 +122,24 @@ template <class T> std::pair<Vec3<T>, Vec3<T>> Rubble<T>::hydro(std::size_t q) c
 
 template <class T> std::pair<Vec3<T>, Vec3<T>> Rubble<T>::hydro(std::size_t q, const Mat3<T>& R) const noexcept {
   const Block<T>& b = field_.blocks[q];
-  Vec3<T> F = Vec3<T>::Zero(), M = Vec3<T>::Zero();
+  // corner c's arm is +-a +-b +-c with a = h_x R e_x etc.; each node carries an eighth of the
+  // block (volume h_x h_y h_z, footprint h_x h_y / 2: hex_node's L_ex L_ey L_ez / 8, L_ex L_ey / 8)
+  const Vec3<T> ax = b.half[0] * R.col(0), ay = b.half[1] * R.col(1), az = b.half[2] * R.col(2);
+  const T volume = b.half[0] * b.half[1] * b.half[2], foot = b.half[0] * b.half[1] / T(2), half = b.half[2];
+  const Vec3<T>& v = p_.velocity[q];
+  const Vec3<T>& w = p_.angular_velocity[q];
+  const T z = p_.position[q][2];
+  T Fz = T(0), Mx = T(0), My = T(0);
   for (int c = 0; c < 8; ++c) {
-    const Vec3<T> local((c & 1) ? b.half[0] : -b.half[0], (c & 2) ? b.half[1] : -b.half[1], (c & 4) ? b.half[2] : -b.half[2]);
-    const Vec3<T> arm = R * local;
-    const T vz = (p_.velocity[q] + p_.angular_velocity[q].cross(arm))[2];
-    const HydroForce<T> h = hydro_.hex_node((c & 4) ? HexFace::top : HexFace::bottom, p_.position[q][2] + arm[2],
-                                            T(2) * b.half[0], T(2) * b.half[1], T(2) * b.half[2], vz);
-    const Vec3<T> f(T(0), T(0), h.total);
-    F += f;
-    M += arm.cross(f);
+    const Vec3<T> arm = ((c & 1) ? ax : Vec3<T>(-ax)) + ((c & 2) ? ay : Vec3<T>(-ay)) + ((c & 4) ? az : Vec3<T>(-az));
+    const T vz = v[2] + (w[0] * arm[1] - w[1] * arm[0]); // (v + w x arm)_z
+    const T z_node = z + arm[2];
+    const HydroForce<T> h = hydro_.column((c & 4) ? z_node - half : z_node, half, volume, foot, vz); // top nodes: the half below
+    Fz += h.total;
+    Mx += arm[1] * h.total; // arm x (0, 0, f)
+    My -= arm[0] * h.total;
   }
-  return {F, M};
+  return {Vec3<T>(T(0), T(0), Fz), Vec3<T>(Mx, My, T(0))};
 }
 
 /// Buoyancy, drag and gravity, and the mass damping of seed 001 eq 22 on the physical mass and

@@ -18,11 +18,10 @@ template <class T> void Rubble<T>::rotations() {
 /// Each bond's 4 points through the mixed-mode TSLC law (parallel over bonds), the compression
 /// cap C_x on each point's share of the face, the work and dissipation books, then the sums.
 template <class T> void Rubble<T>::bond_forces() {
-  const auto& faces = field_.faces;
   bonds_.compute(p_, [&](std::size_t, const scene::Pair& pr, BondState<T>& s) {
     scene::PairForce<T> out;
-    const Face<T>& f = faces[std::size_t(s.face)];
-    const BondLaw<T>& law = laws_[std::size_t(s.face)];
+    const BondGeometry<T>& g = geometry_[std::size_t(s.face)];
+    const BondLaw<T>& law = laws_[g.law];
     const std::size_t i = std::size_t(pr.i), j = std::size_t(pr.j);
     s.dissipated = T(0);
     s.work = T(0);
@@ -34,44 +33,38 @@ template <class T> void Rubble<T>::bond_forces() {
     const Mat3<T>& Ri = rot_[i];
     const Mat3<T>& Rj = rot_[j];
     // the face normal n0 = +-e_axis turned by each block, averaged: R n0 is +- a column of R
-    const T sign = field_.blocks[j].centre[f.axis] > field_.blocks[i].centre[f.axis] ? T(1) : T(-1);
-    Vec3<T> n = sign * Ri.col(f.axis) + sign * Rj.col(f.axis);
+    Vec3<T> n = g.sign * Ri.col(g.axis) + g.sign * Rj.col(g.axis);
     n.normalize();
-    std::array<Vec3<T>, 4> at;
-    std::array<Vec3<T>, 4> force;
-    Vec3<T> centre = Vec3<T>::Zero(), total = Vec3<T>::Zero();
-    const T share = f.area / T(4);  // each point's share of the face [m^2]
-    const T cap = mat_.compressive * f.area / T(4); // C_x on that share [N]
+    // point q on block i is x_i + R_i mid_i + su qu R_i e_u + sv qv R_i e_v (and so on j): the
+    // separation j - i of point q is d0 + su du + sv dv, its position c + su mu + sv mv
+    const Vec3<T> ci = Ri * g.mid_i, cj = Rj * g.mid_j;
+    const Vec3<T> ui = g.qu * Ri.col(g.u), uj = g.qu * Rj.col(g.u);
+    const Vec3<T> vi = g.qv * Ri.col(g.v), vj = g.qv * Rj.col(g.v);
+    const Vec3<T> d0 = (p_.position[j] - p_.position[i]) + (cj - ci); // the centre distance first: no cancellation on coordinates
+    const Vec3<T> du = uj - ui, dv = vj - vi;
     int failed = 0;
-    for (int q = 0; q < 4; ++q) {
-      const Vec3<T> ai = p_.position[i] + Ri * f.points[std::size_t(q)].arm_i;
-      const Vec3<T> aj = p_.position[j] + Rj * f.points[std::size_t(q)].arm_j;
-      at[std::size_t(q)] = (ai + aj) / T(2);
-      centre += at[std::size_t(q)] / T(4);
-      force[std::size_t(q)].setZero();
+    // point q at separation d: its force on i (j feels the opposite), zero when it has failed
+    const auto point = [&](int q, const Vec3<T>& d) -> Vec3<T> {
       CohesiveState<T>& st = s.point[std::size_t(q)];
       if (st.failed) {
         ++failed;
-        continue;
+        return Vec3<T>::Zero();
       }
-      const Vec3<T> d = aj - ai;
       const T dn = d.dot(n);
       const Vec3<T> dt = d - dn * n;
       const T dtn = dt.norm();
       T& closure = s.closure[std::size_t(q)];
-      CohesiveBondResult<T> r = law.update(st, Vec3<T>(dtn, T(0), dn - closure), share);
-      if (r.status != Status::ok) continue; // non-finite pose: no force, state kept
-      if (opt_.crushing && r.force[2] < -cap) { // the bulk yields in compression at C_x (perfectly plastic)
-        const T elastic = -cap / (law.compression_stiffness() * share); // (k A)/4 == k (A/4): a power of 2
+      CohesiveBondResult<T> r = law.update(st, Vec3<T>(dtn, T(0), dn - closure), g.share);
+      if (r.status != Status::ok) return Vec3<T>::Zero(); // non-finite pose: no force, state kept
+      if (opt_.crushing && r.force[2] < -g.cap) { // the bulk yields in compression at C_x (perfectly plastic)
+        const T elastic = -g.cap / (law.compression_stiffness() * g.share); // (k A)/4 == k (A/4): a power of 2
         const T next = dn - elastic;
-        s.crushed += cap * (closure - next); // closure only grows more negative here
+        s.crushed += g.cap * (closure - next); // closure only grows more negative here
         closure = next;
-        r.force[2] = -cap;
+        r.force[2] = -g.cap;
       }
-      const Vec3<T> tdir = dtn > T(0) ? Vec3<T>(dt / dtn) : Vec3<T>::Zero();
-      const Vec3<T> F = r.force[0] * tdir + r.force[2] * n; // on i; j feels -F
-      force[std::size_t(q)] = F;
-      total += F;
+      const T ft = dtn > T(0) ? r.force[0] / dtn : T(0);
+      const Vec3<T> F = ft * dt + r.force[2] * n;
       s.dissipated += r.dissipated;
       // work into the bond on this step's separation increment (trapezoidal rule)
       s.work += (F + s.last_force[std::size_t(q)]).dot(d - s.last[std::size_t(q)]) / T(2);
@@ -79,12 +72,16 @@ template <class T> void Rubble<T>::bond_forces() {
       s.last_force[std::size_t(q)] = F;
       st = r.state;
       if (st.failed) ++failed;
-    }
+      return F;
+    };
+    const Vec3<T> dm = d0 - du, dp = d0 + du; // su = -1, +1
+    const Vec3<T> F0 = point(0, dm - dv), F1 = point(1, dm + dv), F2 = point(2, dp - dv), F3 = point(3, dp + dv);
+    const Vec3<T> total = (F0 + F1) + (F2 + F3);
+    const Vec3<T> fu = (F2 + F3) - (F0 + F1), fv = (F1 + F3) - (F0 + F2); // sum su F, sum sv F
     out.force = total;
-    out.point = centre;
-    Vec3<T> moment = Vec3<T>::Zero();
-    for (int q = 0; q < 4; ++q) moment += (at[std::size_t(q)] - centre).cross(force[std::size_t(q)]);
-    out.moment = moment;
+    out.point = (p_.position[i] + ci + p_.position[j] + cj) / T(2);
+    // about that centre: sum (su mu + sv mv) x F_q, mu = (ui + uj)/2, mv = (vi + vj)/2
+    out.moment = ((ui + uj) / T(2)).cross(fu) + ((vi + vj) / T(2)).cross(fv);
     out.keep = failed < opt_.intfail;
     return out;
   });

@@ -3,6 +3,8 @@
 // strength scatter), each block's wall contact, and the stable time step.
 #include "simulation.hpp"
 
+#include <array>
+#include <map>
 #include <random>
 
 namespace icefrac::rubble {
@@ -25,7 +27,12 @@ template <class T> void Rubble<T>::build() {
   // one law per face (the strength scatter makes each its own)
   std::mt19937_64 rng(opt_.seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  laws_.reserve(field_.faces.size());
+  // faces with the same strengths, distance and energy scale share one law (without scatter a
+  // handful for the whole field: fewer bytes per bond-step, and one TSLC tail fit each)
+  std::map<std::array<T, 4>, std::uint32_t> distinct;
+  laws_.clear();
+  geometry_.clear();
+  geometry_.reserve(field_.faces.size());
   bonds_.reserve(field_.faces.size());
   for (std::size_t k = 0; k < field_.faces.size(); ++k) {
     const Face<T>& f = field_.faces[k];
@@ -36,7 +43,10 @@ template <class T> void Rubble<T>::build() {
       m.tensile *= s;
       m.shear *= s;
     }
-    laws_.push_back(m.bond_law(f.distance, G_scale));
+    const std::array<T, 4> key{m.tensile, m.shear, f.distance, G_scale};
+    const auto [at, fresh] = distinct.try_emplace(key, std::uint32_t(laws_.size()));
+    if (fresh) laws_.push_back(m.bond_law(f.distance, G_scale));
+    geometry_.push_back(bond_geometry(f, at->second));
     BondState<T> s;
     s.face = int(k);
     bonds_.add({f.i, f.j}, s);
@@ -55,6 +65,11 @@ template <class T> void Rubble<T>::build() {
   eroded_.assign(n, 0);
   face_area_.resize(n);
   for (std::size_t q = 0; q < n; ++q) face_area_[q] = T(4) * field_.blocks[q].half[0] * field_.blocks[q].half[2];
+  reach2_.resize(n);
+  for (std::size_t q = 0; q < n; ++q) {
+    const T reach = field_.spec.structure_radius + field_.blocks[q].half.norm();
+    reach2_[q] = reach * reach;
+  }
   newton_ = scene::Newton<T>::make(T(0));
   // cubes have isotropic inertia but their bond arms must turn: orientations always integrated
   // (the kit's flag was renamed orient_spheres -> orientations; accept either)
@@ -63,6 +78,25 @@ template <class T> void Rubble<T>::build() {
   margin_ = T(0.2) * min_contact_radius();
   dt_ = stable_step();
   search();
+}
+
+/// Face f's points as a centre and two offsets (connect_faces puts point n at mid + su qu e_u +
+/// sv qv e_v, su = -1, -1, +1, +1 and sv = -1, +1, -1, +1).
+template <class T> BondGeometry<T> Rubble<T>::bond_geometry(const Face<T>& f, std::uint32_t law) const {
+  BondGeometry<T> g;
+  const int u = (f.axis + 1) % 3, v = (f.axis + 2) % 3;
+  g.mid_i = (f.points[0].arm_i + f.points[3].arm_i) / T(2);
+  g.mid_j = (f.points[0].arm_j + f.points[3].arm_j) / T(2);
+  g.qu = (f.points[3].arm_i[u] - f.points[0].arm_i[u]) / T(2);
+  g.qv = (f.points[3].arm_i[v] - f.points[0].arm_i[v]) / T(2);
+  g.share = f.area / T(4);
+  g.cap = mat_.compressive * f.area / T(4);
+  g.sign = field_.blocks[std::size_t(f.j)].centre[f.axis] > field_.blocks[std::size_t(f.i)].centre[f.axis] ? T(1) : T(-1);
+  g.law = law;
+  g.axis = std::uint8_t(f.axis);
+  g.u = std::uint8_t(u);
+  g.v = std::uint8_t(v);
+  return g;
 }
 
 /// The elastic stiffness of block q against the wall [N/m]: E* H, a block pressed over its
@@ -84,7 +118,7 @@ template <class T> T Rubble<T>::stable_step() const {
   std::vector<T> kt(n, T(0)), kr(n, T(0));
   for (std::size_t k = 0; k < field_.faces.size(); ++k) {
     const Face<T>& f = field_.faces[k];
-    const BondLaw<T>& law = laws_[k];
+    const BondLaw<T>& law = laws_[geometry_[k].law];
     const T kpt = std::max(law.normal_stiffness(), law.shear_stiffness()) * f.area / T(4);
     for (const auto& pt : f.points) {
       kt[std::size_t(f.i)] += kpt;

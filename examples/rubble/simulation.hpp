@@ -61,6 +61,19 @@ template <class T> struct RunOptions {
   T erosion = T(1);            ///< a block crushed against the structure through this fraction of its extent is eroded [-]
 };
 
+/// What a bond's step needs of its face, in the blocks' initial frames (constant): the 4 points
+/// sit at mid +- qu e_u +- qv e_v (u, v the face's two in-plane axes), so that once each block's
+/// rotation R is known, a point's arm is R mid +- qu R e_u +- qv R e_v: two matrix-vector
+/// products per bond and columns of R, instead of one product per point and block.
+template <class T> struct BondGeometry {
+  Vec3<T> mid_i, mid_j; ///< face centre minus block i's / j's centre [m]
+  T qu, qv;             ///< the points' offsets from the face centre along u and v [m]
+  T share, cap;         ///< each point's share of the face [m^2], C_x on that share [N]
+  T sign;               ///< +1 when j lies along +axis from i, else -1
+  std::uint32_t law;    ///< index into the distinct bond laws
+  std::uint8_t axis, u, v;
+};
+
 template <class T> struct BondState {
   int face = -1;
   std::array<CohesiveState<T>, 4> point{};
@@ -147,7 +160,7 @@ public:
     return n;
   }
   bool is_eroded(std::size_t q) const noexcept { return eroded_[q] != 0; }
-  const BondLaw<T>& law(int face) const noexcept { return laws_[std::size_t(face)]; }
+  const BondLaw<T>& law(int face) const noexcept { return laws_[geometry_[std::size_t(face)].law]; }
   /// Failed bond points of each block [-], for pictures.
   std::vector<double> broken_fraction() const {
     std::vector<double> alive(p_.size(), 0), total(p_.size(), 0), out(p_.size(), 0);
@@ -177,6 +190,7 @@ private:
   T wall_stiffness(std::size_t q) const noexcept;
   T min_contact_radius() const noexcept;
   T stable_step() const;
+  BondGeometry<T> bond_geometry(const Face<T>& f, std::uint32_t law) const;
   // bonds.hpp
   void rotations();
   void bond_forces();
@@ -201,7 +215,8 @@ private:
   std::vector<T> mass_phys_;
   std::vector<Vec3<T>> inertia_phys_;
   std::vector<Mat3<T>> rot_; ///< each block's rotation matrix on this step (orientation fixed until the leapfrog)
-  std::vector<BondLaw<T>> laws_;
+  std::vector<BondLaw<T>> laws_;          ///< the distinct bond laws (without scatter: a handful)
+  std::vector<BondGeometry<T>> geometry_; ///< per face
   scene::Interactions<T, BondState<T>> bonds_;
   scene::Interactions<T, ContactState<T>> contacts_;
   std::vector<scene::Pair> bonded_;
@@ -213,6 +228,7 @@ private:
   std::vector<Panels> panel_part_;
   std::vector<Vec3<T>> wall_force_;
   std::vector<T> crush_, crush_step_, face_area_;
+  std::vector<T> reach2_; ///< (R + |half|)^2: beyond this squared distance from the axis a block cannot touch the wall [m^2]
   std::vector<std::uint8_t> eroded_;
   T crush_dissipated_ = 0;
   Panels panels_{};
