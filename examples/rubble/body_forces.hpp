@@ -122,7 +122,7 @@ template <class T> std::pair<Vec3<T>, Vec3<T>> Rubble<T>::hydro(std::size_t q) c
 
 template <class T> std::pair<Vec3<T>, Vec3<T>> Rubble<T>::hydro(std::size_t q, const Mat3<T>& R) const noexcept {
   const Block<T>& b = field_.blocks[q];
-  // corner c's arm is +-a +-b +-c with a = h_x R e_x etc.; each node carries an eighth of the
+  // corner c's arm is +-ax +-ay +-az with ax = h_x R e_x etc.; each node carries an eighth of the
   // block (volume h_x h_y h_z, footprint h_x h_y / 2: hex_node's L_ex L_ey L_ez / 8, L_ex L_ey / 8)
   const Vec3<T> ax = b.half[0] * R.col(0), ay = b.half[1] * R.col(1), az = b.half[2] * R.col(2);
   const T volume = b.half[0] * b.half[1] * b.half[2], foot = b.half[0] * b.half[1] / T(2), half = b.half[2];

@@ -1,6 +1,7 @@
 #pragma once
-// Building the rubble scene: blocks to particles, one TSLC law per bonded face (with the
-// strength scatter), each block's wall contact, and the stable time step.
+// Building the rubble scene: blocks to particles, one TSLC law per distinct bonded face (with
+// the strength scatter), each face's bond geometry, each block's wall contact, and the stable
+// time step.
 #include "simulation.hpp"
 
 #include <array>
@@ -24,7 +25,7 @@ template <class T> void Rubble<T>::build() {
     inertia_phys_.push_back(I);
     if (b.boundary) p_.prescribe(q, Vec3<T>::Zero()); // at rest in the drifting frame
   }
-  // one law per face (the strength scatter makes each its own)
+  // the strength scatter gives each face its own strengths
   std::mt19937_64 rng(opt_.seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   // faces with the same strengths, distance and energy scale share one law (without scatter a
