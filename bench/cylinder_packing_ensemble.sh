@@ -5,6 +5,9 @@
 # (bench/yade_uniax.py, one packing per Yade seed; ~15 min per packing on 1 thread).
 #   bench/cylinder_packing_ensemble.sh [BUILD_DIR] [SEEDS...]      (default: build/release 1 2 3)
 #   MODES="tension compression" (default both), YADE_SEEDS="1 2" (default none), OUT=dir
+#   ON_YADE="1 2 3 4 5": also icefrac-cylinder on Yade's randomDensePack packings of those seeds,
+#   the specimens bench/yade_packing_stats.sh leaves in $YADE_STATS (default /tmp/icefrac-yade-stats):
+#   the spread from packing to packing of Yade's generator, with icefrac's bond law
 #   STATS_ONLY=1: only the packings' statistics (one step per run) for both specimens, next to
 #   Yade's in tests/data/yade/packing_stats.json
 # Runs one at a time at low priority; a finished run (summary.json present) is reused.
@@ -16,6 +19,8 @@ seeds=("$@")
 [ ${#seeds[@]} -gt 0 ] || seeds=(1 2 3)
 read -r -a modes <<< "${MODES:-tension compression}"
 read -r -a yade_seeds <<< "${YADE_SEEDS:-}"
+read -r -a on_yade <<< "${ON_YADE:-}"
+yade_stats="${YADE_STATS:-/tmp/icefrac-yade-stats}"
 driver="$build/examples/icefrac-cylinder"
 [ -x "$driver" ] || { echo "build icefrac-cylinder first: $driver"; exit 1; }
 out="${OUT:-/tmp/icefrac-packing-ensemble}"
@@ -51,6 +56,17 @@ for mode in "${modes[@]}"; do
       --threads 1 --vtk-every 0 --quiet --out "$d" > "$d.log" 2>&1 || { echo "failed, see $d.log"; exit 1; }
   done
 done
+for mode in "${modes[@]}"; do
+  for s in "${on_yade[@]}"; do
+    d="$out/onyade_${mode}_$s"
+    [ -s "$d/summary.json" ] && continue
+    p="$yade_stats/hyperboloid_$s.txt"
+    [ -s "$p" ] || { echo "no Yade packing $p: run bench/yade_packing_stats.sh first"; exit 1; }
+    echo "== icefrac-cylinder hyperboloid-$mode on Yade's packing seed $s"
+    OMP_NUM_THREADS=1 nice -n 10 "$driver" --mode "hyperboloid-$mode" --length 0.1 --neck-ratio 0.8 --packing "$p" \
+      --threads 1 --vtk-every 0 --quiet --out "$d" > "$d.log" 2>&1 || { echo "failed, see $d.log"; exit 1; }
+  done
+done
 for s in "${yade_seeds[@]}"; do
   d="$out/yade_$s"
   [ -s "$d/yade_compression.json" ] && continue
@@ -74,5 +90,6 @@ print("| peak stress [MPa] | packings | mean | std | range | particles | bonds |
 print("|---|---|---|---|---|---|---|")
 for mode in ("tension", "compression"):
     table(f"icefrac, own packings, {mode}", glob.glob(f"{out}/icefrac_{mode}_*/summary.json"), "peak_stress_pa")
+    table(f"icefrac, Yade's packings, {mode}", glob.glob(f"{out}/onyade_{mode}_*/summary.json"), "peak_stress_pa")
     table(f"Yade, own packings, {mode}", glob.glob(f"{out}/yade_*/yade_{mode}.json"), "peak_stress_pa")
 PY

@@ -2,8 +2,13 @@
 # bench/yade_uniax.py) on one specimen and one seed: solid fraction of the specimen and of the
 # compacted periodic cell, particles per volume, bonds per particle within 1.5 (r1 + r2)
 # (Yade's CPM interactionDetectionFactor on the first step), radius distribution.
-# Run: yade -j1 -n -x bench/yade_packing_stats.py OUT.json SHAPE SEED [PACKING.txt]
-# (PACKING.txt: also write the specimen as 'x y z r', for icefrac-cylinder --packing)
+# Also the homogeneity of the compacted cell: the index of dispersion (variance / mean) of the
+# number of sphere centres in boxes 2 and 3 diameters wide that tile the cell (as
+# icefrac::scene::number_dispersion: m = round(cell side / window) boxes a side, the mean over
+# the 8 partitions shifted by 0 or half a box along each axis).
+# Run: yade -j1 -n -x bench/yade_packing_stats.py OUT.json SHAPE SEED [PACKING.txt [CELL.txt]]
+# (PACKING.txt: also write the specimen as 'x y z r', for icefrac-cylinder --packing;
+#  CELL.txt: the compacted periodic cell, '#cell X Y Z' then 'x y z r')
 #   SHAPE: hyperboloid (seed 002: L = 0.1 m, end radius L/4, neck ratio 0.8) or
 #          cylinder (50 x 50 mm); element radius 1.5e-3 m (both drivers' default).
 import json, math, os, pickle, sqlite3, sys, tempfile, time
@@ -55,6 +60,21 @@ cl = pickle.loads(row[3])
 cc = numpy.array([[float(x) for x in s[0]] for s in cl])
 cr = numpy.array([float(s[1]) for s in cl])
 cb = bonds(cc, cr, cell)
+
+def dispersion(c, cell, window):
+    m = numpy.maximum(1, numpy.round(cell / window)).astype(int)
+    out = []
+    for o in numpy.ndindex(2, 2, 2):
+        idx = numpy.floor(numpy.mod(c / cell * m + 0.5 * numpy.array(o), m)).astype(int) % m
+        counts = numpy.bincount((idx[:, 0] * m[1] + idx[:, 1]) * m[2] + idx[:, 2], minlength=int(m.prod()))
+        out.append(counts.var() / counts.mean())
+    return float(numpy.mean(out))
+
+if len(sys.argv) > 5:
+    with open(sys.argv[5], 'w') as f:
+        f.write('#cell %.17g %.17g %.17g\n' % tuple(cell))
+        for x, rr in zip(cc, cr):
+            f.write('%.17g %.17g %.17g %.17g\n' % (x[0], x[1], x[2], rr))
 res = dict(shape=shape, seed=seed, length_m=L, end_radius_m=R, neck_ratio=neck if shape == 'hyperboloid' else 1.0,
            radius_m=r, spheres_in_cell=cell_spheres, interaction_factor=factor, specimen_volume_m3=volume,
            particles=n, solid_fraction=float(numpy.sum(4 / 3 * math.pi * rad**3) / volume),
@@ -62,6 +82,7 @@ res = dict(shape=shape, seed=seed, length_m=L, end_radius_m=R, neck_ratio=neck i
            radius_mean_m=float(rad.mean()), radius_std_m=float(rad.std()), radius_min_m=float(rad.min()),
            radius_max_m=float(rad.max()), cell_size_m=cell.tolist(), cell_particles=len(cr),
            cell_solid_fraction=float(numpy.sum(4 / 3 * math.pi * cr**3) / cell.prod()), cell_bonds_per_particle=cb / len(cr),
+           cell_dispersion_2d=dispersion(cc, cell, 4 * r), cell_dispersion_3d=dispersion(cc, cell, 6 * r),
            wall_time_s=wall)
 res['porosity'] = 1 - res['solid_fraction']
 json.dump(res, open(out, 'w'), indent=1)

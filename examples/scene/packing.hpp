@@ -83,11 +83,63 @@ struct PackingReport {
   double max_overlap = 0;      // largest overlap left, relative to the mean radius
 };
 
-/// Random dense packing of a periodic cell: radii uniform in r (1 +- spread), positions uniform,
-/// then the radii grow towards their targets while overlaps are relaxed (each overlapping pair
-/// is pushed apart along its normal, all pairs at once, in a fixed order). Reproducible from
-/// `seed` on any thread count. `fraction` is the solid fraction aimed at (0.60 to 0.63 is
-/// reachable; random close packing is about 0.64).
+/// Solid fraction of the random cloud Yade's randomDensePack starts its compaction from
+/// (cloudPorosity = 0.25 sizes the cell, SpherePack.makeCloud places the spheres in it).
+inline constexpr double yade_cloud_fraction = 0.25;
+
+/// Random sequential addition in a periodic cell, as Yade's SpherePack.makeCloud: each sphere at
+/// a uniform random position that overlaps no sphere placed before it, up to `attempts` tries
+/// (then it goes where the last try put it; the relaxation that follows removes the overlap).
+/// A non-overlapping start is more uniform than independent positions: the number of centres in
+/// a window scatters less (tests/scene/packing_homogeneity.cpp), and growth from it keeps that.
+template <class T>
+std::vector<Vec3<T>> random_cloud(const PeriodicBox<T>& box, const std::vector<T>& r, std::mt19937_64& rng,
+                                  int attempts = 1000) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const std::size_t n = r.size();
+  const T rmax = n ? *std::max_element(r.begin(), r.end()) : T(1);
+  std::array<int, 3> g{};
+  for (int a = 0; a < 3; ++a) g[std::size_t(a)] = std::max(1, int(box.size[a] / (2 * rmax)));
+  const auto bucket = [&](const Vec3<T>& x, int a) {
+    return std::min(g[std::size_t(a)] - 1, int((x[a] - box.lo[a]) / box.size[a] * T(g[std::size_t(a)])));
+  };
+  const std::size_t buckets = std::size_t(g[0]) * std::size_t(g[1]) * std::size_t(g[2]);
+  std::vector<std::vector<std::uint32_t>> grid(buckets);
+  const auto at = [&](int i, int j, int k) -> std::vector<std::uint32_t>& {
+    i = (i % g[0] + g[0]) % g[0];
+    j = (j % g[1] + g[1]) % g[1];
+    k = (k % g[2] + g[2]) % g[2];
+    return grid[(std::size_t(i) * std::size_t(g[1]) + std::size_t(j)) * std::size_t(g[2]) + std::size_t(k)];
+  };
+  std::vector<Vec3<T>> x(n);
+  for (std::size_t p = 0; p < n; ++p) {
+    for (int t = 0; t < attempts; ++t) {
+      for (int a = 0; a < 3; ++a) x[p][a] = box.lo[a] + box.size[a] * T(u(rng));
+      const int bi = bucket(x[p], 0), bj = bucket(x[p], 1), bk = bucket(x[p], 2);
+      bool free = true;
+      // a bucket is at least 2 rmax wide, so overlaps lie in the 27 around (in a cell under 3
+      // buckets wide some repeat: checked twice, harmless)
+      for (int di = -1; di <= 1 && free; ++di) {
+        for (int dj = -1; dj <= 1 && free; ++dj)
+          for (int dk = -1; dk <= 1 && free; ++dk)
+            for (std::uint32_t q : at(bi + di, bj + dj, bk + dk))
+              if (box.shortest(x[p], x[q]).norm() < r[p] + r[q]) {
+                free = false;
+                break;
+              }
+      }
+      if (free) break;
+    }
+    at(bucket(x[p], 0), bucket(x[p], 1), bucket(x[p], 2)).push_back(std::uint32_t(p));
+  }
+  return x;
+}
+
+/// Random dense packing of a periodic cell: radii uniform in r (1 +- spread); a random cloud at
+/// Yade's cloud fraction 0.25 (random_cloud), then the radii grow towards their targets while
+/// overlaps are relaxed (each overlapping pair is pushed apart along its normal, all pairs at
+/// once, in a fixed order). Reproducible from `seed` on any thread count. `fraction` is the solid
+/// fraction aimed at (up to 0.60-0.63; random close packing is about 0.64).
 template <class T>
 std::vector<Sphere<T>> random_dense_packing(const PeriodicBox<T>& box, T radius, T spread, std::uint64_t seed,
                                             T fraction = T(0.62), PackingReport* report = nullptr) {
@@ -102,17 +154,16 @@ std::vector<Sphere<T>> random_dense_packing(const PeriodicBox<T>& box, T radius,
 
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::vector<Vec3<T>> x(n);
   std::vector<T> target(n), r(n);
-  for (std::size_t p = 0; p < n; ++p) {
-    target[p] = radius * (T(1) + spread * T(2 * u(rng) - 1));
-    for (int a = 0; a < 3; ++a) x[p][a] = box.lo[a] + box.size[a] * T(u(rng));
-  }
+  for (std::size_t p = 0; p < n; ++p) target[p] = radius * (T(1) + spread * T(2 * u(rng) - 1));
+  // the cloud: the targets scaled to Yade's cloud fraction (or the targets, for a looser packing)
+  T scale = std::min(T(1), T(std::cbrt(yade_cloud_fraction / double(fraction))));
+  for (std::size_t p = 0; p < n; ++p) r[p] = scale * target[p];
+  std::vector<Vec3<T>> x = random_cloud(box, r, rng);
   NeighbourSearch<T> search;
   std::vector<Vec3<T>> shift(n);
   std::vector<Vec3<T>> anchor = x; // positions at the last neighbour search
   const T margin = T(0.4) * radius;
-  T scale = T(0.5);
   const T tol = T(4e-3);          // overlap allowed, relative to the radius
   int iterations = 0, steps = 0;
   T worst = 0;
@@ -240,6 +291,39 @@ template <class T> T porosity(const std::vector<Sphere<T>>& spheres, const Shape
   double solid = 0;
   for (const auto& s : spheres) solid += 4.0 / 3.0 * std::numbers::pi * std::pow(double(s.radius), 3);
   return T(1.0 - solid / double(shape.volume()));
+}
+
+/// Homogeneity of a periodic packing: the index of dispersion (variance / mean) of the number
+/// of centres in the boxes of a partition of the cell, m = round(side / window) boxes a side,
+/// averaged over the 8 partitions shifted by 0 or half a box along each axis. 1 for independent
+/// positions (Poisson), 0 for a lattice that fills every box alike; a packing grown from
+/// independent positions keeps more of that scatter than Yade's compaction of a non-overlapping
+/// cloud (bench/yade_packing_stats.py takes the same figure of Yade's cells).
+template <class T> double number_dispersion(const std::vector<Sphere<T>>& s, const PeriodicBox<T>& box, T window) {
+  check::positive("dispersion window", window, "(0, inf) m");
+  std::array<int, 3> m{};
+  for (int a = 0; a < 3; ++a) m[std::size_t(a)] = std::max(1, int(std::lround(double(box.size[a] / window))));
+  const std::size_t boxes = std::size_t(m[0]) * std::size_t(m[1]) * std::size_t(m[2]);
+  check::require(!s.empty() && boxes >= 2, "dispersion boxes", double(boxes), "[2, inf) with spheres");
+  std::vector<double> count(boxes);
+  double sum = 0;
+  for (int shift = 0; shift < 8; ++shift) {
+    std::fill(count.begin(), count.end(), 0.0);
+    for (const auto& q : s) {
+      std::size_t flat = 0;
+      for (int a = 0; a < 3; ++a) {
+        const double u = double((q.centre[a] - box.lo[a]) / box.size[a]) * m[std::size_t(a)] + 0.5 * ((shift >> a) & 1);
+        const int k = int(std::floor(u - m[std::size_t(a)] * std::floor(u / m[std::size_t(a)])));
+        flat = flat * std::size_t(m[std::size_t(a)]) + std::size_t(std::clamp(k, 0, m[std::size_t(a)] - 1));
+      }
+      count[flat] += 1;
+    }
+    const double mean = double(s.size()) / double(boxes);
+    double var = 0;
+    for (double c : count) var += (c - mean) * (c - mean);
+    sum += var / double(boxes) / mean;
+  }
+  return sum / 8;
 }
 
 class PackingFormatError : public InputError {
