@@ -1,6 +1,6 @@
 #pragma once
-// Specimens: a random dense packing (radius growth with overlap relaxation in a periodic
-// cell), carved into a cylinder or a hyperboloid (spheres wholly inside, as Yade's
+// Specimens: a random dense packing (a non-overlapping random cloud, then radius growth with
+// overlap relaxation in a periodic cell), carved into a cylinder or a hyperboloid (spheres wholly inside, as Yade's
 // pack.randomDensePack with a predicate), its porosity, reading and writing the `x y z r`
 // text format of Yade's yade.export.text / ymport.text, and bond pairs within an
 // interaction radius factor (Yade's interactionDetectionFactor on the first step).
@@ -271,11 +271,13 @@ template <class T> Vec3<T> packing_cell(const Shape<T>& shape, T radius, T sprea
 
 /// Fills a shape as Yade's randomDensePack(spheresInCell = n) does: one random dense periodic
 /// cell of about `cell_spheres` spheres (packing_cell), repeated over the shape's bounding box,
-/// then carved. The cell is grown to Yade's solid fraction by random_dense_packing instead of
-/// Yade's frictional isotropic compaction: at the same fraction the specimen's porosity,
-/// particles per volume and bonds per particle at factor 1.5 agree with Yade's within 1.2 %
-/// (tests/scene/packing_yade.cpp), at a thirtieth of the cost. Cost grows with the cell, not
-/// with the specimen, so a million-particle specimen is cheap.
+/// then carved. The cell is grown to Yade's solid fraction by random_dense_packing from a cloud
+/// like Yade's, instead of Yade's frictional isotropic compaction: at the same fraction the
+/// specimen's porosity, particles per volume and bonds per particle at factor 1.5 agree with
+/// Yade's within 1 % (tests/scene/packing_yade.cpp), the cell is as homogeneous
+/// (tests/scene/packing_homogeneity.cpp), and hyperboloid tension peaks fall within the spread
+/// of those on Yade's packings (README), in under a second. Cost grows with the cell, not with
+/// the specimen, so a million-particle specimen is cheap.
 template <class T>
 std::vector<Sphere<T>> fill_shape(const Shape<T>& shape, T radius, T spread, std::uint64_t seed, int cell_spheres = 2000,
                                   T fraction = yade_cell_fraction<T>, PackingReport* report = nullptr) {
