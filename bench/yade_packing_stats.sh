@@ -36,6 +36,9 @@ doc = {"origin": f"Yade {version} (Debian 12 package yade), pack.randomDensePack
                   "spheresInCell=2000, rRelFuzz=0, seed=SEED), measured by bench/yade_packing_stats.py",
        "command": "bench/yade_packing_stats.sh tests/data/yade/packing_stats.json " + " ".join(seeds),
        "yade_version": version, "bonds": "pairs with |xi - xj| < 1.5 (ri + rj), per particle (coordination is twice this)",
+       "cell_dispersion": "variance / mean of the number of centres in the boxes of a partition of the compacted periodic "
+                          "cell, round(side / window) boxes a side, mean over the 8 partitions shifted by 0 or half a box; "
+                          "window 2 (_2d) or 3 (_3d) diameters",
        "shapes": {}}
 for shape in ("hyperboloid", "cylinder"):
     runs = [json.load(open(f"{out}/{shape}_{s}.json")) for s in seeds]

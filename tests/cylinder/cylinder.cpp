@@ -128,7 +128,10 @@ TEST_CASE("same seed, same result; another seed, another specimen", "[cylinder]"
   o.seed = 2;
   o.threads = 1;
   const Result d = run(o);
-  CHECK(d.particles != a.particles);
+  // another specimen: the count may coincide on so small a cell, the bonds and the response not
+  CHECK((d.particles != a1.particles || d.bonds != a1.bonds));
+  REQUIRE(d.history.size() > 1);
+  CHECK(d.history.back().stress != a1.history.back().stress);
 }
 
 TEST_CASE("a packing file with a bad line stops the run with the line named", "[cylinder]") {
