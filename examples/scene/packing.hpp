@@ -1,9 +1,10 @@
 #pragma once
 // Specimens: a random dense packing (a non-overlapping random cloud, then radius growth with
-// overlap relaxation in a periodic cell), carved into a cylinder or a hyperboloid (spheres wholly inside, as Yade's
-// pack.randomDensePack with a predicate), its porosity, reading and writing the `x y z r`
-// text format of Yade's yade.export.text / ymport.text, and bond pairs within an
-// interaction radius factor (Yade's interactionDetectionFactor on the first step).
+// overlap relaxation in a periodic cell), carved into a cylinder or a hyperboloid (spheres
+// wholly inside, as Yade's pack.randomDensePack with a predicate), its porosity and
+// homogeneity, reading and writing the `x y z r` text format of Yade's yade.export.text /
+// ymport.text, and bond pairs within an interaction radius factor (Yade's
+// interactionDetectionFactor on the first step).
 #include "input_error.hpp"
 #include "neighbours.hpp"
 #include "particles.hpp"
