@@ -75,7 +75,7 @@ TEMPLATE_TEST_CASE("random cloud: no overlaps at Yade's cloud fraction, reproduc
   CHECK(number_dispersion(s, box, T(4) * r0) < 0.6);
 }
 
-// double only: statistical (cells of 2000 spheres), each about 0.5 s in Release
+// double only: statistical (cells of 2000 spheres), each about 0.4 s in Release
 TEST_CASE("the packing cell is as homogeneous as Yade's compacted cells", "[scene][packing][yade]") {
   const auto data = yade_cell_figures();
   const auto shape_name = GENERATE(as<std::string>{}, "hyperboloid", "cylinder");
@@ -87,12 +87,13 @@ TEST_CASE("the packing cell is as homogeneous as Yade's compacted cells", "[scen
   PeriodicBox<double> cell;
   cell.size = packing_cell(shape, radius, 0.0, int(y.at("spheres_in_cell")), yade_cell_fraction<double>);
   const int ours_n = 3;
+  std::vector<std::vector<Sphere<double>>> cells;
+  for (int seed = 1; seed <= ours_n; ++seed)
+    cells.push_back(random_dense_packing(cell, radius, 0.0, std::uint64_t(seed), yade_cell_fraction<double>));
   for (const char* key : {"cell_dispersion_2d", "cell_dispersion_3d"}) {
     const double window = std::string(key) == "cell_dispersion_2d" ? 4 * radius : 6 * radius;
     std::vector<double> ours;
-    for (int seed = 1; seed <= ours_n; ++seed)
-      ours.push_back(number_dispersion(random_dense_packing(cell, radius, 0.0, std::uint64_t(seed), yade_cell_fraction<double>),
-                                       cell, window));
+    for (const auto& c : cells) ours.push_back(number_dispersion(c, cell, window));
     double mean = 0, var = 0;
     for (double v : ours) mean += v / ours_n;
     for (double v : ours) var += (v - mean) * (v - mean) / (ours_n - 1);
