@@ -92,12 +92,39 @@ template <class T> void Floe<T>::contacts() {
   history_.swap(next);
 }
 
-/// Unbonded element pairs the neighbour search finds, in its (deterministic) order.
+/// Verlet list: the search runs with a skin s and keeps the unbonded pairs within
+/// r_i + r_j + s. While every element has moved by |x - x_0| and grown by r - r_0 (its bounding
+/// radius) less than s/2 in all since then, a pair left out is still farther apart than
+/// r_i + r_j, so the list holds every pair whose bounding circles overlap. Bonds change only
+/// in fragment(), which invalidates the list. A non-finite position fails the check, and the
+/// search then reports it.
+template <class T> void Floe<T>::update_candidates() {
+  const std::size_t n = elements_.size();
+  const T skin = T(0.1) * p_.element_size;
+  bool valid = candidates_valid_ && built_x_.size() == n;
+  for (std::size_t k = 0; valid && k < n; ++k)
+    valid = (elements_[k].x - built_x_[k]).norm() + std::max(rs_[k] - built_r_[k], T(0)) < skin / T(2);
+  if (valid) return;
+  const auto& pairs = search_.find(xs_, rs_, T(1), skin);
+  candidates_.clear();
+  for (const auto& pr : pairs)
+    if (!bonded(pr.i, pr.j)) candidates_.push_back(pr);
+  built_x_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) built_x_[k] = elements_[k].x;
+  built_r_ = rs_;
+  candidates_valid_ = true;
+  ++searches_;
+}
+
+/// Unbonded element pairs whose bounding circles overlap, in (i, j) order (the candidates
+/// are sorted): the same pairs in the same order as a search without skin every step.
 template <class T> void Floe<T>::element_contacts(std::vector<History>& next) {
-  const auto& pairs = search_.find(xs_, rs_, T(1), T(0));
+  update_candidates();
   std::vector<T> wa, wb;
-  for (const auto& pr : pairs) {
-    if (bonded(pr.i, pr.j)) continue;
+  for (const auto& pr : candidates_) {
+    const Vec3<T> d = xs_[std::size_t(pr.j)] - xs_[std::size_t(pr.i)];
+    const T reach = rs_[std::size_t(pr.i)] + rs_[std::size_t(pr.j)];
+    if (!(d.squaredNorm() < reach * reach)) continue; // the search's own test, without skin
     const Overlap<T> o = overlap(shapes_[std::size_t(pr.i)], shapes_[std::size_t(pr.j)], elements_[std::size_t(pr.i)].x);
     if (!o.touching) continue;
     const Weights ta = weights(pr.i, o.point, wa), tb = weights(pr.j, o.point, wb);

@@ -26,16 +26,29 @@ template <class T> std::vector<int> Floe<T>::fragment_ids() const {
   return id;
 }
 
+template <class T> int Floe<T>::count_fragments() const {
+  const auto id = fragment_ids();
+  int n = 0;
+  for (std::size_t k = 0; k < id.size(); ++k) n += id[k] == int(k);
+  return n;
+}
+
 /// Serial, in element order: the conjugate-plane draws are reproducible.
 template <class T> void Floe<T>::fragment() {
   std::vector<int> touched;
   T before = 0;
   bool any = false;
   const std::size_t n0 = elements_.size();
+  strength_.resize(n0);
+  strength_area_.resize(n0, T(-1));
   for (std::size_t k = 0; k < n0; ++k) {
     Element<T>& e = elements_[k];
     if (e.mode != Mode::continuum) continue;
-    const SizeStrength<T> ss = size_law_.evaluate(e.size());
+    if (strength_area_[k] != e.area) { // the strength is a power of the size: only a cut changes it
+      strength_[k] = size_law_.evaluate(e.size());
+      strength_area_[k] = e.area;
+    }
+    const SizeStrength<T>& ss = strength_[k];
     if (!ss.may_split) continue;
     Sym6<T> sig = e.state.stress; // Cauchy in the x-y block, sigma_zz as is
     const Eigen::Matrix<T, 3, 1> c = cauchy(k);
@@ -60,6 +73,8 @@ template <class T> void Floe<T>::fragment() {
   stencil_.resize(elements_.size());
   fbuf_.resize(elements_.size());
   rebuild(touched);
+  fragments_ = count_fragments();
+  candidates_valid_ = false; // new elements, and pairs that were bonded are not any more
   std::sort(fresh_.begin(), fresh_.end());
   const T after = internal_energy();
   e_.fracture += before - after;

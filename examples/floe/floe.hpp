@@ -102,6 +102,9 @@ public:
   T structure_force() const noexcept { return structure_force_; }   ///< normal force on the structure [N]
   T contact_width() const noexcept { return contact_width_; }       ///< chord length in contact [m]
   int cuts() const noexcept { return cuts_; }
+  /// Neighbour searches so far: the contact candidates are searched again only when an element
+  /// has moved or grown by half the skin, or the bonds changed (contacts.hpp).
+  long searches() const noexcept { return searches_; }
   int rigid_count() const noexcept {
     return int(std::count_if(elements_.begin(), elements_.end(), [](const Element<T>& e) { return e.mode == Mode::rigid; }));
   }
@@ -129,12 +132,7 @@ public:
   /// Fragment id per element: connected components of the bond graph, numbered by their
   /// lowest element. fragments() counts them.
   std::vector<int> fragment_ids() const; // cutting.hpp
-  int fragments() const {
-    const auto id = fragment_ids();
-    int n = 0;
-    for (std::size_t k = 0; k < id.size(); ++k) n += id[k] == int(k);
-    return n;
-  }
+  int fragments() const noexcept { return fragments_; } ///< counted when the bonds change (fragment())
 
   /// The element's polygon now [m].
   Polygon<T> current_shape(std::size_t k) const noexcept { return floe::current_shape(elements_[k]); }
@@ -152,6 +150,7 @@ public:
   /// to g(x). Call before the first step; the strain state is re-based so no stress appears.
   template <class Fn> void place(Fn f) {
     for (auto& e : elements_) e.x = f(e.X);
+    candidates_valid_ = false;
     for (std::size_t k = 0; k < elements_.size(); ++k)
       if (elements_[k].mode == Mode::continuum) {
         elements_[k].F = deformation(int(k));
@@ -175,6 +174,7 @@ private:
   int other(const Bond<T>& b, int e) const noexcept { return b.a == e ? b.b : b.a; }
 
   // cutting.hpp
+  int count_fragments() const;
   void fragment();
   bool cut(int k, const Vec2<T>& n_world, std::vector<int>& touched);
   void rewire(int k, int kq, const Vec2<T>& n, T off, std::vector<int>& touched);
@@ -187,6 +187,7 @@ private:
   void internal_forces();
 
   // contacts.hpp
+  void update_candidates();
   /// Interpolation of a point of element k: weights of its node and of its stencil.
   struct Weights {
     T own = 1;
@@ -249,6 +250,17 @@ private:
   std::vector<History> history_;
   std::vector<PairKey> fresh_; ///< pairs unbonded by this step's cuts (sorted after fragment())
   scene::NeighbourSearch<T> search_;
+  // Verlet list (contacts.hpp): the unbonded pairs within r_i + r_j + skin when it was built,
+  // and each element's position and bounding radius then
+  std::vector<scene::Pair> candidates_;
+  std::vector<Vec2<T>> built_x_;
+  std::vector<T> built_r_;
+  bool candidates_valid_ = false;
+  long searches_ = 0;
+  // the size-dependent strength of each element and the area it was evaluated at (cutting.hpp)
+  std::vector<SizeStrength<T>> strength_;
+  std::vector<T> strength_area_;
+  int fragments_ = 1;
   Polygon<T> pier_;
   Energies<T> e_;
   T energy0_ = 0, wave_speed_ = 0, dt_ = 0, dt_prev_ = 0, t_ = 0;

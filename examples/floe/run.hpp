@@ -21,7 +21,7 @@ namespace icefrac::floe {
 
 struct RunResult {
   int elements = 0, elements_final = 0, fragments = 0, cuts = 0, rigid = 0, material_failures = 0;
-  long steps = 0;
+  long steps = 0, neighbour_searches = 0;
   double dt_s = 0, peak_force_n = 0, time_of_peak_s = 0, mean_force_after_peak_n = 0, last_contact_s = 0;
   double peak_contact_stress_pa = 0, energy_initial_j = 0, energy_balance_error = 0, energy_balance_error_max = 0;
   double kinetic_final_j = 0, elastic_final_j = 0, plastic_j = 0, fracture_j = 0, friction_j = 0, damping_j = 0;
@@ -160,6 +160,7 @@ RunResult run(const Params<T>& p, const std::filesystem::path& dir, const std::s
   r.simulated_s = double(floe.time());
   const auto& e = floe.energies();
   r.steps = floe.steps();
+  r.neighbour_searches = floe.searches();
   r.dt_s = double(floe.dt());
   r.elements_final = int(floe.size());
   r.fragments = floe.fragments();
@@ -187,6 +188,7 @@ inline nlohmann::json summary_json(const RunResult& r) {
   j["elements"] = r.elements;
   j["elements_final"] = r.elements_final;
   j["steps"] = r.steps;
+  j["neighbour_searches"] = r.neighbour_searches;
   j["dt_s"] = r.dt_s;
   j["peak_force_n"] = r.peak_force_n;
   j["time_of_peak_s"] = r.time_of_peak_s;

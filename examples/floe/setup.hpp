@@ -46,6 +46,7 @@ Floe<T>::Floe(const Params<T>& p)
   std::vector<int> all(elements_.size());
   std::iota(all.begin(), all.end(), 0);
   rebuild(all);
+  fragments_ = count_fragments();
   if (p.structure == Structure::pier) // a flat edge faces the floe
     pier_ = regular_polygon<T>(Vec2<T>(p.pier_radius, T(0)), p.pier_radius, 32, rim_tag, std::numbers::pi_v<T> / T(32));
   wave_speed_ = std::sqrt(p.young / (p.density * (T(1) - p.poisson * p.poisson)));
