@@ -73,13 +73,22 @@ template <class T> auto Floe<T>::previous(PairKey key) const noexcept -> History
 
 template <class T> void Floe<T>::contacts() {
   const std::size_t n = elements_.size();
+  if (!candidates_valid_ || body_radius_.size() != n) { // a cut changed shapes: new body radii
+    body_radius_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const Element<T>& e = elements_[k];
+      body_radius_[k] = bounding_radius(e.shape, e.mode == Mode::continuum ? e.X : Vec2<T>(Vec2<T>::Zero()));
+    }
+    candidates_valid_ = false;
+  }
   shapes_.resize(n);
   xs_.resize(n);
   rs_.resize(n);
+  rb_.resize(n);
+  shape_ready_.assign(n, 0);
   scene::parallel_for(std::ptrdiff_t(n), [&](std::ptrdiff_t k) {
-    shapes_[std::size_t(k)] = current_shape(std::size_t(k));
     xs_[std::size_t(k)] = Vec3<T>(elements_[std::size_t(k)].x[0], elements_[std::size_t(k)].x[1], T(0));
-    rs_[std::size_t(k)] = bounding_radius(shapes_[std::size_t(k)], elements_[std::size_t(k)].x);
+    rb_[std::size_t(k)] = radius_bound(std::size_t(k));
   });
   std::vector<History> next;
   structure_force_ = T(0);
@@ -92,10 +101,37 @@ template <class T> void Floe<T>::contacts() {
   history_.swap(next);
 }
 
+/// An upper bound of element k's bounding radius without its polygon. A continuum element's
+/// vertices are x + M (P - X) with M = F + G, and |M (P - X)| <= sigma_max(M) |P - X|, where
+/// sigma_max = (sqrt(p) + sqrt(q)) / 2, p = (m00 + m11)^2 + (m01 - m10)^2,
+/// q = (m00 - m11)^2 + (m01 + m10)^2 (sums of squares: no cancellation); a rigid one's are its
+/// body polygon turned. Padded by rounding, so the polygon's computed radius never exceeds it.
+template <class T> T Floe<T>::radius_bound(std::size_t k) const noexcept {
+  const Element<T>& e = elements_[k];
+  T s = T(1);
+  if (e.mode == Mode::continuum) {
+    const Mat2<T> M = e.F + e.G;
+    const T p = (M(0, 0) + M(1, 1)) * (M(0, 0) + M(1, 1)) + (M(0, 1) - M(1, 0)) * (M(0, 1) - M(1, 0));
+    const T q = (M(0, 0) - M(1, 1)) * (M(0, 0) - M(1, 1)) + (M(0, 1) + M(1, 0)) * (M(0, 1) + M(1, 0));
+    s = (std::sqrt(p) + std::sqrt(q)) / T(2);
+  }
+  const T eps = T(64) * std::numeric_limits<T>::epsilon();
+  return s * body_radius_[k] * (T(1) + eps) + eps * e.x.cwiseAbs().maxCoeff();
+}
+
+/// The polygon and bounding radius of element k now, computed once a step for the elements
+/// a contact test needs.
+template <class T> void Floe<T>::need_shape(std::size_t k) {
+  if (shape_ready_[k]) return;
+  shapes_[k] = current_shape(k);
+  rs_[k] = bounding_radius(shapes_[k], elements_[k].x);
+  shape_ready_[k] = 1;
+}
+
 /// Verlet list: the search runs with a skin s and keeps the unbonded pairs within
-/// r_i + r_j + s. While every element has moved by |x - x_0| and grown by r - r_0 (its bounding
-/// radius) less than s/2 in all since then, a pair left out is still farther apart than
-/// r_i + r_j, so the list holds every pair whose bounding circles overlap. Bonds change only
+/// r_i + r_j + s, r the radius bound. While every element has moved by |x - x_0| and its bound
+/// grown by r - r_0 less than s/2 in all since then, a pair left out is still farther apart
+/// than r_i + r_j, so the list holds every pair whose bounding circles overlap. Bonds change only
 /// in fragment(), which invalidates the list. A non-finite position fails the check, and the
 /// search then reports it.
 template <class T> void Floe<T>::update_candidates() {
@@ -103,15 +139,15 @@ template <class T> void Floe<T>::update_candidates() {
   const T skin = T(0.1) * p_.element_size;
   bool valid = candidates_valid_ && built_x_.size() == n;
   for (std::size_t k = 0; valid && k < n; ++k)
-    valid = (elements_[k].x - built_x_[k]).norm() + std::max(rs_[k] - built_r_[k], T(0)) < skin / T(2);
+    valid = (elements_[k].x - built_x_[k]).norm() + std::max(rb_[k] - built_r_[k], T(0)) < skin / T(2);
   if (valid) return;
-  const auto& pairs = search_.find(xs_, rs_, T(1), skin);
+  const auto& pairs = search_.find(xs_, rb_, T(1), skin);
   candidates_.clear();
   for (const auto& pr : pairs)
     if (!bonded(pr.i, pr.j)) candidates_.push_back(pr);
   built_x_.resize(n);
   for (std::size_t k = 0; k < n; ++k) built_x_[k] = elements_[k].x;
-  built_r_ = rs_;
+  built_r_ = rb_;
   candidates_valid_ = true;
   ++searches_;
 }
@@ -123,6 +159,10 @@ template <class T> void Floe<T>::element_contacts(std::vector<History>& next) {
   std::vector<T> wa, wb;
   for (const auto& pr : candidates_) {
     const Vec3<T> d = xs_[std::size_t(pr.j)] - xs_[std::size_t(pr.i)];
+    const T bound = rb_[std::size_t(pr.i)] + rb_[std::size_t(pr.j)];
+    if (!(d.squaredNorm() < bound * bound)) continue; // then the exact test fails too
+    need_shape(std::size_t(pr.i));
+    need_shape(std::size_t(pr.j));
     const T reach = rs_[std::size_t(pr.i)] + rs_[std::size_t(pr.j)];
     if (!(d.squaredNorm() < reach * reach)) continue; // the search's own test, without skin
     const Overlap<T> o = overlap(shapes_[std::size_t(pr.i)], shapes_[std::size_t(pr.j)], elements_[std::size_t(pr.i)].x);
@@ -168,7 +208,11 @@ template <class T> Overlap<T> Floe<T>::structure_overlap(std::size_t k, T& pier_
 /// contact width are summed here.
 template <class T> void Floe<T>::structure_contacts(std::vector<History>& next) {
   std::vector<T> wa;
+  const Vec2<T> pier_centre(p_.pier_radius, T(0));
   for (std::size_t k = 0; k < elements_.size(); ++k) {
+    const Vec2<T>& x = elements_[k].x; // far from the structure by the radius bound: skipped below too
+    if (p_.structure == Structure::wall ? x[0] + rb_[k] < T(0) : (x - pier_centre).norm() > rb_[k] + p_.pier_radius) continue;
+    need_shape(k);
     T pier_depth = T(0);
     const Overlap<T> o = structure_overlap(k, pier_depth);
     if (!o.touching) continue;

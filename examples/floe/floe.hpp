@@ -188,6 +188,8 @@ private:
 
   // contacts.hpp
   void update_candidates();
+  T radius_bound(std::size_t k) const noexcept;
+  void need_shape(std::size_t k);
   /// Interpolation of a point of element k: weights of its node and of its stencil.
   struct Weights {
     T own = 1;
@@ -244,9 +246,12 @@ private:
   std::vector<std::vector<Vec2<T>>> fbuf_;
   std::vector<T> work_, energy_buf_, stab_buf_;
   std::vector<char> plastic_flag_;
+  // this step's contact geometry: positions, radius bounds; polygons and their bounding radii
+  // only where shape_ready_ (contacts.hpp)
   std::vector<Polygon<T>> shapes_;
   std::vector<Vec3<T>> xs_;
-  std::vector<T> rs_;
+  std::vector<T> rs_, rb_, body_radius_;
+  std::vector<char> shape_ready_;
   std::vector<History> history_;
   std::vector<PairKey> fresh_; ///< pairs unbonded by this step's cuts (sorted after fragment())
   scene::NeighbourSearch<T> search_;
