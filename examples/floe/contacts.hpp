@@ -102,19 +102,12 @@ template <class T> void Floe<T>::contacts() {
 }
 
 /// An upper bound of element k's bounding radius without its polygon. A continuum element's
-/// vertices are x + M (P - X) with M = F + G, and |M (P - X)| <= sigma_max(M) |P - X|, where
-/// sigma_max = (sqrt(p) + sqrt(q)) / 2, p = (m00 + m11)^2 + (m01 - m10)^2,
-/// q = (m00 - m11)^2 + (m01 + m10)^2 (sums of squares: no cancellation); a rigid one's are its
-/// body polygon turned. Padded by rounding, so the polygon's computed radius never exceeds it.
+/// vertices are x + M (P - X) with M = F + G, and |M (P - X)| <= sigma_max(M) |P - X|; a rigid
+/// one's are its body polygon turned. Padded by rounding, so the polygon's computed radius
+/// never exceeds it.
 template <class T> T Floe<T>::radius_bound(std::size_t k) const noexcept {
   const Element<T>& e = elements_[k];
-  T s = T(1);
-  if (e.mode == Mode::continuum) {
-    const Mat2<T> M = e.F + e.G;
-    const T p = (M(0, 0) + M(1, 1)) * (M(0, 0) + M(1, 1)) + (M(0, 1) - M(1, 0)) * (M(0, 1) - M(1, 0));
-    const T q = (M(0, 0) - M(1, 1)) * (M(0, 0) - M(1, 1)) + (M(0, 1) + M(1, 0)) * (M(0, 1) + M(1, 0));
-    s = (std::sqrt(p) + std::sqrt(q)) / T(2);
-  }
+  const T s = e.mode == Mode::continuum ? max_stretch<T>(e.F + e.G) : T(1);
   const T eps = T(64) * std::numeric_limits<T>::epsilon();
   return s * body_radius_[k] * (T(1) + eps) + eps * e.x.cwiseAbs().maxCoeff();
 }
@@ -136,7 +129,7 @@ template <class T> void Floe<T>::need_shape(std::size_t k) {
 /// search then reports it.
 template <class T> void Floe<T>::update_candidates() {
   const std::size_t n = elements_.size();
-  const T skin = T(0.1) * p_.element_size;
+  const T skin = p_.contact_skin * p_.element_size; // 0: never valid, a search every step
   bool valid = candidates_valid_ && built_x_.size() == n;
   for (std::size_t k = 0; valid && k < n; ++k)
     valid = (elements_[k].x - built_x_[k]).norm() + std::max(rb_[k] - built_r_[k], T(0)) < skin / T(2);

@@ -41,6 +41,7 @@ template <class T> struct Params {
   T friction_wall_static = T(0.1), friction_wall_dynamic = T(0.05), friction_wall_decay = T(0.02); // seed 001 section 4.2
   T contact_damping = T(0.1);  ///< fraction of critical [-]
   T stabilization = T(0.3);    ///< c_s [-] of the residual springs
+  T contact_skin = T(0.1);     ///< Verlet skin of the contact search, in element sizes [-] (0: search every step)
   // structure
   Structure structure = Structure::wall;
   T pier_radius = T(0.5);      ///< [m]
@@ -58,6 +59,7 @@ template <class T> void check_params(const Params<T>& p) {
   check::positive("duration", p.duration, "(0, inf) s");
   check::open("safety", p.safety, T(0), T(1), "(0, 1)");
   check::non_negative("stabilization", p.stabilization);
+  check::non_negative("contact_skin", p.contact_skin, "[0, inf) element sizes");
   check::non_negative("gap", p.gap, "[0, inf) m");
   check::positive("pier_radius", p.pier_radius, "(0, inf) m");
 }

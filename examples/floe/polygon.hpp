@@ -93,6 +93,16 @@ template <class T> T polar_moment(const Polygon<T>& p) noexcept {
   return j / T(12);
 }
 
+/// The largest singular value of a 2x2 matrix, sigma_max = (sqrt(p) + sqrt(q)) / 2 with
+/// p = (m00 + m11)^2 + (m01 - m10)^2, q = (m00 - m11)^2 + (m01 + m10)^2: M is a rotation-scale
+/// of size sqrt(p)/2 plus a reflection-scale of size sqrt(q)/2. Sums of squares, so it keeps
+/// full precision where (|M|_F^2 + sqrt(|M|_F^4 - 4 det^2)) / 2 cancels (M near a rotation).
+template <class T> T max_stretch(const Mat2<T>& M) noexcept {
+  const T p = (M(0, 0) + M(1, 1)) * (M(0, 0) + M(1, 1)) + (M(0, 1) - M(1, 0)) * (M(0, 1) - M(1, 0));
+  const T q = (M(0, 0) - M(1, 1)) * (M(0, 0) - M(1, 1)) + (M(0, 1) + M(1, 0)) * (M(0, 1) + M(1, 0));
+  return (std::sqrt(p) + std::sqrt(q)) / T(2);
+}
+
 /// Largest vertex distance from x [m] (a bounding circle for the neighbour search).
 template <class T> T bounding_radius(const Polygon<T>& p, const Vec2<T>& x) noexcept {
   T r = 0;

@@ -1,10 +1,13 @@
 // Floe geometry: polygon area, centroid and polar moment against closed forms; a cut conserves
 // area and first moment; convex overlaps and half-plane overlaps against hand results; the
-// Voronoi disc tiles the rim polygon exactly and its faces come in twins.
+// largest singular value of a 2x2 matrix against Eigen's SVD; the Voronoi disc tiles the rim
+// polygon exactly and its faces come in twins.
 #include "support.hpp"
 
 #include <floe/polygon.hpp>
 #include <floe/voronoi.hpp>
+
+#include <Eigen/SVD>
 
 #include <map>
 #include <numbers>
@@ -118,6 +121,37 @@ TEMPLATE_TEST_CASE("polygon: overlap geometry", "[floe][geometry]", float, doubl
   CHECK(w.depth == Approx(d / T(2)).epsilon(tol));
   CHECK(w.point[0] == Approx(h - d + d / T(3)).epsilon(tol));
   CHECK(w.normal[0] == T(1));
+}
+
+TEMPLATE_TEST_CASE("polygon: max_stretch is the largest singular value, also near a rotation", "[floe][geometry]", float, double) {
+  using T = TestType;
+  // a closed form of sums of squares and two square roots: a few rounding errors relative
+  const T tol = T(16) * eps<T>;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<T> u(T(-1), T(1));
+  for (int trial = 0; trial < 200; ++trial) {
+    Mat2<T> M;
+    if (trial % 2 == 0) {
+      M << u(rng), u(rng), u(rng), u(rng);
+    } else { // a rotation times a stretch of order 1e-4: where the det formula cancels
+      const T a = T(3) * u(rng), s = T(1) + T(1e-4) * u(rng);
+      Mat2<T> Q;
+      Q << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
+      Mat2<T> D = Mat2<T>::Identity();
+      D(0, 0) = s;
+      D(1, 1) = T(1) + T(1e-4) * u(rng);
+      D(0, 1) = T(1e-4) * u(rng);
+      M = Q * D;
+    }
+    const T sigma = Eigen::JacobiSVD<Mat2<T>>(M).singularValues()[0];
+    CHECK(std::abs(max_stretch<T>(M) - sigma) <= tol * sigma);
+  }
+  // the closed forms: a rotation stretches by 1, diag(3, -2) by 3, a shear [[1, 1], [0, 1]] by the golden ratio
+  Mat2<T> R;
+  R << std::cos(T(0.7)), -std::sin(T(0.7)), std::sin(T(0.7)), std::cos(T(0.7));
+  CHECK(max_stretch<T>(R) == Approx(T(1)).epsilon(tol));
+  CHECK(max_stretch<T>((Mat2<T>() << T(3), T(0), T(0), T(-2)).finished()) == Approx(T(3)).epsilon(tol));
+  CHECK(max_stretch<T>((Mat2<T>() << T(1), T(1), T(0), T(1)).finished()) == Approx(std::numbers::phi_v<T>).epsilon(tol));
 }
 
 TEMPLATE_TEST_CASE("voronoi: the disc is tiled exactly, faces have twins", "[floe][geometry]", float, double) {

@@ -2,7 +2,8 @@
 // motion (patch test) and sees no rigid rotation; momentum and angular momentum in free flight;
 // the momentum balance with the structure's impulse through cuts and contacts; mass conserved
 // by cuts; the energy balance within 5 percent of the initial kinetic energy; same seed, same
-// result (also on 1 and 2 threads); the minimum fragment size and the size effect bound the cuts.
+// result (also on 1 and 2 threads); the Verlet list of contact candidates gives the same run as
+// a search every step; the minimum fragment size and the size effect bound the cuts.
 // The scene runs in double (as the driver does); the geometry tests cover float too.
 #include "support.hpp"
 
@@ -134,6 +135,34 @@ TEST_CASE("floe: same seed, same result; threads do not change it", "[floe]") {
   Floe<T> d(p);
   const Trace td = run(d, 100000);
   CHECK(td.force != ta.force);
+}
+
+TEST_CASE("floe: the Verlet list finds the contacts a search every step finds", "[floe]") {
+  // A left-out pair is farther apart than its bounding circles while no element has moved or
+  // grown by half the skin, so the contacts, and the run, are the same bits as with a search
+  // every step (skin 0), also for a skin as wide as the elements; cuts and rigid pieces
+  // included, against the face and against the pier.
+  for (const Structure structure : {Structure::wall, Structure::pier}) {
+    Params<T> p = small_floe();
+    p.structure = structure;
+    p.duration = 0.015;
+    p.contact_skin = 0;
+    Floe<T> every(p);
+    p.contact_skin = 0.1;
+    Floe<T> verlet(p);
+    p.contact_skin = 1;
+    Floe<T> wide(p);
+    const Trace te = run(every, 100000), tv = run(verlet, 100000), tw = run(wide, 100000);
+    INFO("structure " << int(structure) << ", cuts " << tv.cuts << ", searches " << verlet.searches() << " in " << verlet.steps() << " steps");
+    REQUIRE(tv.cuts > 0); // pieces that meet each other are part of the test
+    CHECK(every.searches() == every.steps());
+    CHECK(verlet.searches() < verlet.steps() / 4);
+    CHECK(tv.force == te.force); // bit for bit
+    CHECK(tw.force == te.force);
+    CHECK(verlet.energies().friction == every.energies().friction); // friction between pieces too
+    CHECK(wide.energies().damping == every.energies().damping);
+    CHECK(tv.fragments == te.fragments);
+  }
 }
 
 TEST_CASE("floe: the minimum fragment size and the size effect bound the cuts", "[floe]") {
