@@ -94,6 +94,7 @@ template <class T> void Floe<T>::contacts() {
   structure_force_ = T(0);
   reaction_.setZero();
   contact_width_ = T(0);
+  touching_.clear();
   e_.contact = T(0);
   element_contacts(next);
   structure_contacts(next);
@@ -223,6 +224,7 @@ template <class T> void Floe<T>::structure_contacts(std::vector<History>& next) 
     reaction_ -= f;
     structure_force_ -= f[0];
     contact_width_ += o.chord;
+    touching_.push_back(int(k));
   }
 }
 

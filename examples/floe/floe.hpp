@@ -101,6 +101,8 @@ public:
   T energy_error() const noexcept { return std::abs(e_.total() - energy0_) / energy0_; }
   T structure_force() const noexcept { return structure_force_; }   ///< normal force on the structure [N]
   T contact_width() const noexcept { return contact_width_; }       ///< chord length in contact [m]
+  /// The elements touching the structure this step, in element order.
+  const std::vector<int>& structure_contact_elements() const noexcept { return touching_; }
   int cuts() const noexcept { return cuts_; }
   /// Neighbour searches so far: the contact candidates are searched again only when an element
   /// has moved or grown by half the skin, or the bonds changed (contacts.hpp).
@@ -253,6 +255,7 @@ private:
   std::vector<T> rs_, rb_, body_radius_;
   std::vector<char> shape_ready_;
   std::vector<History> history_;
+  std::vector<int> touching_; ///< elements against the structure this step
   std::vector<PairKey> fresh_; ///< pairs unbonded by this step's cuts (sorted after fragment())
   scene::NeighbourSearch<T> search_;
   // Verlet list (contacts.hpp): the unbonded pairs within r_i + r_j + skin when it was built,

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -22,6 +23,7 @@ namespace icefrac::floe {
 struct RunResult {
   int elements = 0, elements_final = 0, fragments = 0, cuts = 0, rigid = 0, material_failures = 0;
   long steps = 0, neighbour_searches = 0;
+  int peak_contacts = 0, peak_contact_pieces = 0, peak_contact_rigid = 0; ///< elements on the structure at the peak; cut pieces, rigid ones
   double dt_s = 0, peak_force_n = 0, time_of_peak_s = 0, mean_force_after_peak_n = 0, last_contact_s = 0;
   double peak_contact_stress_pa = 0, energy_initial_j = 0, energy_balance_error = 0, energy_balance_error_max = 0;
   double kinetic_final_j = 0, elastic_final_j = 0, plastic_j = 0, fracture_j = 0, friction_j = 0, damping_j = 0;
@@ -131,6 +133,10 @@ RunResult run(const Params<T>& p, const std::filesystem::path& dir, const std::s
     if (F > r.peak_force_n) {
       r.peak_force_n = F;
       r.time_of_peak_s = double(floe.time());
+      const auto& on = floe.structure_contact_elements();
+      r.peak_contacts = int(on.size());
+      r.peak_contact_pieces = int(std::count_if(on.begin(), on.end(), [&](int k) { return floe.elements()[std::size_t(k)].generation > 0; }));
+      r.peak_contact_rigid = int(std::count_if(on.begin(), on.end(), [&](int k) { return floe.elements()[std::size_t(k)].mode == Mode::rigid; }));
     }
     if (F > 0) r.last_contact_s = double(floe.time());
     r.energy_balance_error_max = std::max(r.energy_balance_error_max, double(floe.energy_error()));
@@ -192,6 +198,7 @@ inline nlohmann::json summary_json(const RunResult& r) {
   j["dt_s"] = r.dt_s;
   j["peak_force_n"] = r.peak_force_n;
   j["time_of_peak_s"] = r.time_of_peak_s;
+  j["at_peak"] = {{"contact_elements", r.peak_contacts}, {"cut_pieces", r.peak_contact_pieces}, {"rigid", r.peak_contact_rigid}};
   j["peak_contact_stress_pa"] = r.peak_contact_stress_pa;
   j["mean_force_after_peak_n"] = r.mean_force_after_peak_n;
   j["last_contact_s"] = r.last_contact_s;
