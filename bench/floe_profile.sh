@@ -30,10 +30,11 @@ if [ -z "$data" ]; then
   cat "$tmp/driver.log"
   echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg); perf data: $data"
 fi
-perf report -i "$data" --no-children --sort dso,symbol --stdio -g none 2>/dev/null | grep -v '^#' | grep '%' |
-  awk '
+freq=$(perf report -i "$data" --stdio --header-only 2>/dev/null | sed -n 's/.*sample_freq } = \([0-9]*\).*/\1/p' | head -1)
+perf report -i "$data" --no-children --sort dso,symbol -n --stdio -g none 2>/dev/null | grep -v '^#' | grep '%' |
+  awk -v freq="${freq:-4000}" '
   {
-    share = $1; sub(/%/, "", share); $1 = ""; $2 = ""; s = $0
+    share = $1; sub(/%/, "", share); samples = $2; $1 = ""; $2 = ""; s = $0
     if (s ~ /update_strains|ImplicitReturn|IsotropicElastic|PlaneStress|Perzyna|MohrCoulomb|TensionCutoff|finite_input|scaled_deviator|J2<|J3<|least_squares_gradient|green_strain|Matrix<double, 6, 6/) c = "material"
     else if (s ~ /fragment|cauchy|pow|SizeDependent|PowerLaw|Fragmentation|rebuild|fit_stencil|::cut\(|rewire|make_rigid|release_bonds|count_fragments/) c = "fracture"
     else if (s ~ /internal_forces|energy_density|strain_energy/) c = "internal"
@@ -42,11 +43,11 @@ perf report -i "$data" --no-children --sort dso,symbol --stdio -g none 2>/dev/nu
     else if (s ~ /printf|vsnprintf|vfprintf|num_put|_M_insert|ostream|write_vtk|Csv|hack_digit|__mpn_|strtod|floe::run<|Progress|__libc_write|_IO_|gnuplot|libpng|libcairo|libz|deflate/) c = "output"
     else if (s ~ /voronoi|Tessellation|Floe<double>::Floe/) c = "setup"
     else c = "other"
-    sum[c] += share; total += share
+    sum[c] += share; total += share; cpu[c] += samples / freq; seconds += samples / freq
   }
   END {
-    printf "| part | share of the run |\n|---|---|\n"
+    printf "| part | CPU [s] | share of the run |\n|---|---|---|\n"
     n = split("contacts material fracture internal integrate output setup other", order, " ")
-    for (k = 1; k <= n; ++k) printf "| %s | %.1f %% |\n", order[k], sum[order[k]]
-    printf "| (sampled) | %.1f %% |\n", total
+    for (k = 1; k <= n; ++k) printf "| %s | %.2f | %.1f %% |\n", order[k], cpu[order[k]], sum[order[k]]
+    printf "| total | %.2f | %.1f %% |\n", seconds, total
   }'
