@@ -248,7 +248,7 @@ public:
   CohesiveResult<T> update(const CohesiveState<T>& state, const Vec3<T>& separation) const noexcept {
     CohesiveResult<T> r;
     r.state = state;
-    if (!separation.allFinite() || !std::isfinite(state.lambda_max)) {
+    if (!all_finite(separation) || !std::isfinite(state.lambda_max)) {
       r.status = Status::non_finite_input;
       return r;
     }
@@ -303,7 +303,7 @@ public:
     }
     r.state.lambda_max = lmax;
     // a closing far beyond any contact's (the penalty times 1e306 m) overflows: refuse it
-    if (!(r.traction.allFinite() && std::isfinite(r.stored) && std::isfinite(r.dissipated))) {
+    if (!(all_finite(r.traction) && std::isfinite(r.stored) && std::isfinite(r.dissipated))) {
       r = CohesiveResult<T>{};
       r.state = state;
       r.status = Status::out_of_range;
@@ -317,7 +317,7 @@ public:
     const CohesiveResult<T> r = update(state, separation);
     if (!std::isfinite(area) || area < T(0)) return {state, Vec3<T>::Zero(), T(0), T(0), Status::non_finite_input};
     const CohesiveBondResult<T> b{r.state, area * r.traction, area * r.dissipated, area * r.stored, r.status};
-    if (succeeded(r.status) && !(b.force.allFinite() && std::isfinite(b.dissipated) && std::isfinite(b.stored)))
+    if (succeeded(r.status) && !(all_finite(b.force) && std::isfinite(b.dissipated) && std::isfinite(b.stored)))
       return {state, Vec3<T>::Zero(), T(0), T(0), Status::out_of_range}; // the area times the traction overflows
     return b;
   }

@@ -78,7 +78,15 @@ template <class T> Sym6<T> from_principal(const Vec3<T>& values, const Mat3<T>& 
   return from_matrix<T>(directions * values.asDiagonal() * directions.transpose());
 }
 
-template <class T> bool all_finite(const Sym6<T>& m) noexcept { return m.allFinite(); }
+/// Every coefficient finite: one branch-free sum of m_i * 0, which is NaN when a coefficient is
+/// NaN or infinite and 0 otherwise. Eigen's allFinite() is not always inlined; on the rubble
+/// bond loop its out-of-line calls cost 4 % of the step (callgrind).
+template <class Derived> bool all_finite(const Eigen::MatrixBase<Derived>& m) noexcept {
+  using T = typename Derived::Scalar;
+  T s(0);
+  for (Eigen::Index i = 0; i < m.size(); ++i) s += m.coeff(i) * T(0);
+  return s == s;
+}
 
 /// v (x) v as a Mandel vector (for a unit principal direction v: d sigma_v / d sigma).
 template <class T> Sym6<T> mandel_dyad(const Vec3<T>& v) noexcept {
