@@ -15,6 +15,7 @@
 #include <scene/packing.hpp>
 #include <scene/plates.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <cstdint>
@@ -336,17 +337,39 @@ inline Result run(const Options& o, const Hooks& hooks = {}) {
   };
 
   T strain = 0, stress = 0;
+  std::vector<T> drifts(std::size_t(std::max(1, threads())), T(0)); // one slot a thread of the step's region
   sample(0, 0);
   snapshot();
   res.stop_reason = "max steps";
   for (step = 1; step <= o.max_steps; ++step) {
-    reset_forces(p);
-    links.compute_spheres(p, dt, cpm);
-    links.apply(p);
+    // one parallel region a step: the interactions, then each particle's sums, plate contacts,
+    // leapfrog and its drift from the anchor, in one pass over the particles
+    links.prepare(p.size());
+    if (o.loading == Loading::plates) {
+      bottom.prepare(p.size());
+      top.prepare(p.size());
+    }
+    std::fill(drifts.begin(), drifts.end(), T(0));
+    parallel_region(std::ptrdiff_t(links.size()), [&] {
+      links.compute_spheres_in_team(p, dt, cpm);
+      T drift = 0; // this thread's largest squared drift, NaN once one is NaN
+      team_for(std::ptrdiff_t(p.size()), [&](std::ptrdiff_t qq) {
+        const std::size_t q = std::size_t(qq);
+        links.sum(q, p.force[q], p.torque[q]);
+        if (o.loading == Loading::plates) {
+          bottom.push(p, dt, wall, q);
+          top.push(p, dt, wall, q);
+        }
+        integrate(p, nw, dt, q);
+        const T d2 = (p.position[q] - anchor[q]).squaredNorm();
+        if (!(d2 <= drift) && drift == drift) drift = d2;
+      });
+      drifts[std::size_t(team_rank())] = drift;
+    });
     interaction_steps += double(links.size());
     if (o.loading == Loading::plates) {
-      bottom.apply(p, dt, wall);
-      top.apply(p, dt, wall);
+      bottom.sum_reaction();
+      top.sum_reaction();
       stress = -(bottom.reaction + top.reaction) / (2 * res.area); // pressing plates: compression < 0
     } else {
       T f_neg = 0, f_pos = 0; // forces on the end particles along the axis (Yade sumNegForces, sumPosForces)
@@ -354,7 +377,6 @@ inline Result run(const Options& o, const Hooks& hooks = {}) {
       for (auto q : pos) f_pos -= p.force[q][2];
       stress = (f_pos + f_neg) / (2 * res.area);
     }
-    leapfrog(p, nw, dt);
     if (o.loading == Loading::plates) {
       bottom.move(dt);
       top.move(dt);
@@ -367,13 +389,11 @@ inline Result run(const Options& o, const Hooks& hooks = {}) {
       res.peak_stress = stress;
       res.strain_at_peak = strain;
     }
-    // a NaN displacement propagates (no std::max), so the finiteness check costs nothing; a
-    // square that overflows (a sphere 1e154 m away) counts as non-finite too
+    // the largest squared drift of the threads (a max: the same for any thread count); a NaN
+    // is kept, and a square that overflows (a sphere 1e154 m away) counts as non-finite too
     T moved = 0;
-    for (std::size_t q = 0; q < p.size(); ++q) {
-      const T d2 = (p.position[q] - anchor[q]).squaredNorm();
-      if (!(d2 <= moved)) moved = d2;
-    }
+    for (const T d2 : drifts)
+      if (!(d2 <= moved) && moved == moved) moved = d2;
     if (!std::isfinite(moved) || !std::isfinite(stress) || !std::isfinite(strain)) {
       res.failed = "non-finite state at step " + std::to_string(step);
       break;

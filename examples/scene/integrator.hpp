@@ -38,50 +38,54 @@ namespace detail {
 template <class T> T sign(T v) noexcept { return T((v > T(0)) - (v < T(0))); }
 } // namespace detail
 
-/// One step: v(t + dt/2) = v(t - dt/2) + dt a(t), x(t + dt) = x(t) + dt v(t + dt/2) (seed 002
-/// eq 3), and the same for rotations (eq 4). Damping scales each acceleration component by
-/// 1 - damping sign(a_k v_k), with v_k estimated at time t (v + a dt/2), for translations and
+/// One step of particle q: v(t + dt/2) = v(t - dt/2) + dt a(t), x(t + dt) = x(t) + dt v(t + dt/2)
+/// (seed 002 eq 3), and the same for rotations (eq 4). Damping scales each acceleration component
+/// by 1 - damping sign(a_k v_k), with v_k estimated at time t (v + a dt/2), for translations and
 /// rotations alike, as Yade's cundallDamp2nd. Blocked degrees of freedom keep their velocity.
-template <class T> void leapfrog(Particles<T>& p, const Newton<T>& nw, T dt) {
-  parallel_for(std::ptrdiff_t(p.size()), [&](std::ptrdiff_t qq) {
-    const std::size_t q = std::size_t(qq);
-    Vec3<T>& v = p.velocity[q];
-    Vec3<T>& w = p.angular_velocity[q];
-    const std::uint8_t blocked = p.blocked[q];
-    if (blocked != dof::all) {
-      Vec3<T> a = p.force[q] / p.mass[q] + nw.gravity;
-      if (nw.damping > T(0))
-        for (int k = 0; k < 3; ++k) a[k] *= T(1) - nw.damping * detail::sign(a[k] * (v[k] + T(0.5) * dt * a[k]));
-      for (int k = 0; k < 3; ++k)
-        if (!(blocked & dof::along(k))) v[k] += dt * a[k];
-      const Vec3<T>& I = p.inertia[q];
-      Vec3<T> alpha;
-      if (I[0] == I[1] && I[1] == I[2]) {
-        alpha = p.torque[q] / I[0]; // sphere: the gyroscopic term of eq 4 vanishes
-      } else {                      // body frame, explicit Euler equations (seed 002 eq 4)
-        const Mat3<T> R = p.orientation[q].toRotationMatrix();
-        const Vec3<T> wb = R.transpose() * w;
-        const Vec3<T> mb = R.transpose() * p.torque[q] - wb.cross(I.cwiseProduct(wb));
-        alpha = R * mb.cwiseQuotient(I);
-      }
-      if (nw.damping > T(0))
-        for (int k = 0; k < 3; ++k) alpha[k] *= T(1) - nw.damping * detail::sign(alpha[k] * (w[k] + T(0.5) * dt * alpha[k]));
-      for (int k = 0; k < 3; ++k)
-        if (!(blocked & std::uint8_t(dof::rx << k))) w[k] += dt * alpha[k];
-      if (nw.planar) {
-        v[2] = T(0);
-        w[0] = w[1] = T(0);
-      }
-    }
-    p.position[q] += dt * v;
+/// Reads and writes particle q only, so a driver may call it in its own loop over particles
+/// (right after q's force is summed: one pass over the particles instead of two).
+template <class T> [[gnu::always_inline]] inline void integrate(Particles<T>& p, const Newton<T>& nw, T dt, std::size_t q) noexcept {
+  Vec3<T>& v = p.velocity[q];
+  Vec3<T>& w = p.angular_velocity[q];
+  const std::uint8_t blocked = p.blocked[q];
+  if (blocked != dof::all) {
+    Vec3<T> a = p.force[q] / p.mass[q] + nw.gravity;
+    if (nw.damping > T(0))
+      for (int k = 0; k < 3; ++k) a[k] *= T(1) - nw.damping * detail::sign(a[k] * (v[k] + T(0.5) * dt * a[k]));
+    for (int k = 0; k < 3; ++k)
+      if (!(blocked & dof::along(k))) v[k] += dt * a[k];
     const Vec3<T>& I = p.inertia[q];
-    const bool sphere = I[0] == I[1] && I[1] == I[2];
-    const T angle = (sphere && !nw.orientations) ? T(0) : w.norm() * dt;
-    if (angle > T(0)) {
-      const Eigen::Quaternion<T> dq(Eigen::AngleAxis<T>(angle, w.normalized()));
-      p.orientation[q] = (dq * p.orientation[q]).normalized();
+    Vec3<T> alpha;
+    if (I[0] == I[1] && I[1] == I[2]) {
+      alpha = p.torque[q] / I[0]; // sphere: the gyroscopic term of eq 4 vanishes
+    } else {                      // body frame, explicit Euler equations (seed 002 eq 4)
+      const Mat3<T> R = p.orientation[q].toRotationMatrix();
+      const Vec3<T> wb = R.transpose() * w;
+      const Vec3<T> mb = R.transpose() * p.torque[q] - wb.cross(I.cwiseProduct(wb));
+      alpha = R * mb.cwiseQuotient(I);
     }
-  });
+    if (nw.damping > T(0))
+      for (int k = 0; k < 3; ++k) alpha[k] *= T(1) - nw.damping * detail::sign(alpha[k] * (w[k] + T(0.5) * dt * alpha[k]));
+    for (int k = 0; k < 3; ++k)
+      if (!(blocked & std::uint8_t(dof::rx << k))) w[k] += dt * alpha[k];
+    if (nw.planar) {
+      v[2] = T(0);
+      w[0] = w[1] = T(0);
+    }
+  }
+  p.position[q] += dt * v;
+  const Vec3<T>& I = p.inertia[q];
+  const bool sphere = I[0] == I[1] && I[1] == I[2];
+  const T angle = (sphere && !nw.orientations) ? T(0) : w.norm() * dt;
+  if (angle > T(0)) {
+    const Eigen::Quaternion<T> dq(Eigen::AngleAxis<T>(angle, w.normalized()));
+    p.orientation[q] = (dq * p.orientation[q]).normalized();
+  }
+}
+
+/// integrate() for every particle (parallel over particles).
+template <class T> void leapfrog(Particles<T>& p, const Newton<T>& nw, T dt) {
+  parallel_for(std::ptrdiff_t(p.size()), [&](std::ptrdiff_t q) { integrate(p, nw, dt, std::size_t(q)); });
 }
 
 /// Yade's PWaveTimeStep: min over particles of r / sqrt(E / rho) [s], rho from each particle's

@@ -13,6 +13,7 @@
 #include <icefrac/core/error.hpp>
 
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 namespace icefrac::scene {
@@ -23,6 +24,16 @@ template <class T> struct PairForce {
   Vec3<T> point = Vec3<T>::Zero();  // where the force acts [m] (torque arm from each centre)
   Vec3<T> moment = Vec3<T>::Zero(); // extra couple on i [N m]; j receives -moment (beam bonds)
   bool keep = true;                 // false ends the interaction (removed by compact())
+};
+
+/// What a law of compute_spheres may return instead of PairForce when its force acts at the
+/// contact point and it adds no couple (a central bond or contact law, as CPM's): the kit then
+/// takes each torque from the arm along the normal, without the point. With a_i = r_i - p/2 and
+/// a_j = r_j - p/2 (p the penetration; a_i + a_j = distance), the point is x_i + a_i n = x_j - a_j n,
+/// so t_i = a_i n x F and t_j = (-a_j n) x (-F) = a_j n x F: one cross product for both.
+template <class T> struct SphereForce {
+  Vec3<T> force = Vec3<T>::Zero(); // on particle i at the contact point [N]; j receives -force
+  bool keep = true;                // false ends the interaction (removed by compact())
 };
 
 /// Geometry of two spheres in contact or bonded (Yade's ScGeom semantics).
@@ -93,12 +104,19 @@ public:
     pair.reserve(n); state.reserve(n); normal.reserve(n); alive.reserve(n);
   }
 
-  /// Sphere geometry then the driver's law, for every live interaction (parallel over k). In
-  /// blocks of `block` interactions: first the geometries of the block (short independent
-  /// chains through sqrt and a division, which the processor overlaps), then the laws.
+  /// Sphere geometry then the driver's law, for every live interaction (parallel over k). The
+  /// law returns a PairForce, or a SphereForce for a force at the contact point without a couple.
   template <class Law> void compute_spheres(const Particles<T>& p, T dt, Law&& law) {
     prepare(p.size());
-    parallel_blocks(std::ptrdiff_t(size()), block, [&](std::ptrdiff_t begin, std::ptrdiff_t end) {
+    parallel_region(std::ptrdiff_t(size()), [&] { compute_spheres_in_team(p, dt, law); });
+  }
+
+  /// compute_spheres inside a parallel_region (the interactions shared among its threads, a
+  /// barrier at the end); prepare() must have been called before the region. In blocks of
+  /// `block` interactions: first the geometries of the block (short independent chains through
+  /// sqrt and a division, which the processor overlaps), then the laws.
+  template <class Law> void compute_spheres_in_team(const Particles<T>& p, T dt, Law&& law) {
+    team_blocks(std::ptrdiff_t(size()), block, [&](std::ptrdiff_t begin, std::ptrdiff_t end) {
       SphereContact<T> g[block];
       for (std::ptrdiff_t kk = begin; kk < end; ++kk) {
         const std::size_t k = std::size_t(kk);
@@ -112,7 +130,12 @@ public:
       for (std::ptrdiff_t kk = begin; kk < end; ++kk) {
         const std::size_t k = std::size_t(kk);
         if (!alive[k]) { clear(k); continue; }
-        store(k, p, law(k, static_cast<const SphereContact<T>&>(g[kk - begin]), state[k]));
+        const SphereContact<T>& gk = g[kk - begin];
+        const auto r = law(k, gk, state[k]);
+        if constexpr (std::is_same_v<std::decay_t<decltype(r)>, SphereForce<T>>)
+          store_central(k, p, gk, r);
+        else
+          store(k, p, r);
       }
     });
   }
@@ -131,19 +154,29 @@ public:
   /// interactions in ascending order (parallel over particles, deterministic).
   void apply(Particles<T>& p) const {
     parallel_for(std::ptrdiff_t(p.size()), [&](std::ptrdiff_t q) {
-      Vec3<T> f = Vec3<T>::Zero(), t = Vec3<T>::Zero();
-      for (std::uint32_t s = start_[std::size_t(q)]; s < start_[std::size_t(q + 1)]; ++s) {
-        // branch-free: the side (i or j) is as good as random, a branch on it mispredicts half the
-        // time; the multiplication by +-1 is exact, so this is the sum f +- force of before
-        const std::uint32_t e = entry_[s];
-        const Stored& r = stored_[e >> 1];
-        const std::uint32_t side = e & 1u; // 1: particle is j, it receives -force
-        f += T(1 - 2 * int(side)) * r.force;
-        t += r.torque[side];
-      }
+      Vec3<T> f, t;
+      sum(std::size_t(q), f, t);
       p.force[std::size_t(q)] += f;
       p.torque[std::size_t(q)] += t;
     });
+  }
+
+  /// The force f and torque t of particle q's interactions at the last compute, summed in
+  /// ascending order from zero (apply() adds them; a driver's own particle loop may assign them,
+  /// which is the same as adding them to a reset force: 0 + f == f, f is never -0).
+  [[gnu::always_inline]] void sum(std::size_t q, Vec3<T>& force, Vec3<T>& torque) const noexcept {
+    Vec3<T> f = Vec3<T>::Zero(), t = Vec3<T>::Zero(); // in registers: force may alias the store
+    for (std::uint32_t s = start_[q]; s < start_[q + 1]; ++s) {
+      // branch-free: the side (i or j) is as good as random, a branch on it mispredicts half the
+      // time; the multiplication by +-1 is exact, so this is the sum f +- force of before
+      const std::uint32_t e = entry_[s];
+      const Stored& r = stored_[e >> 1];
+      const std::uint32_t side = e & 1u; // 1: particle is j, it receives -force
+      f += T(1 - 2 * int(side)) * r.force;
+      t += r.torque[side];
+    }
+    force = f;
+    torque = t;
   }
 
   /// Drops the interactions whose law ended them, keeping the order of the others.
@@ -169,6 +202,13 @@ public:
     return n;
   }
 
+  /// Sizes the force store and rebuilds the incidence lists after a change of the interactions:
+  /// what compute_spheres does first, and what a driver must call before compute_spheres_in_team.
+  void prepare(std::size_t n_particles) {
+    stored_.resize(size());
+    if (stale_ || start_.size() != n_particles + 1) rebuild_incidence(n_particles);
+  }
+
   /// Force on i of interaction k at the last compute [N].
   const Vec3<T>& force(std::size_t k) const noexcept { return stored_[k].force; }
 
@@ -189,10 +229,6 @@ private:
     Vec3<T> torque[2]; // on i, on j
   };
 
-  void prepare(std::size_t n_particles) {
-    stored_.resize(size());
-    if (stale_ || start_.size() != n_particles + 1) rebuild_incidence(n_particles);
-  }
   void clear(std::size_t k) noexcept {
     stored_[k].force.setZero();
     stored_[k].torque[0].setZero();
@@ -204,6 +240,16 @@ private:
     out.force = r.force;
     out.torque[0] = (r.point - p.position[std::size_t(pr.i)]).cross(r.force) + r.moment;
     out.torque[1] = (r.point - p.position[std::size_t(pr.j)]).cross(-r.force) - r.moment;
+    if (!r.keep) alive[k] = 0;
+  }
+  void store_central(std::size_t k, const Particles<T>& p, const SphereContact<T>& g, const SphereForce<T>& r) noexcept {
+    const Pair pr = pair[k];
+    Stored& out = stored_[k];
+    const T half = g.penetration / 2;
+    const Vec3<T> c = g.normal.cross(r.force);
+    out.force = r.force;
+    out.torque[0] = (p.radius[std::size_t(pr.i)] - half) * c;
+    out.torque[1] = (p.radius[std::size_t(pr.j)] - half) * c;
     if (!r.keep) alive[k] = 0;
   }
   void rebuild_incidence(std::size_t n) {

@@ -60,4 +60,51 @@ template <class Body> void parallel_blocks(std::ptrdiff_t n, std::ptrdiff_t bloc
   for (std::ptrdiff_t b = 0; b < blocks; ++b) run(b);
 }
 
+/// One parallel region for several loops (a whole step): body() runs once on every thread of
+/// the team, in parallel when n is large enough (else on this thread alone). Inside it,
+/// team_for / team_blocks share their iterations among the team and end with a barrier; code
+/// between them runs on every thread. One region a step instead of one a loop saves the fork
+/// and join of each loop; the static schedule gives each thread the same share of every loop.
+template <class Body> void parallel_region(std::ptrdiff_t n, Body&& body) {
+#if defined(_OPENMP)
+  if (n >= parallel_threshold && threads() > 1) {
+#pragma omp parallel
+    body();
+    return;
+  }
+#endif
+  body();
+}
+
+/// body(k) for k in [0, n), shared among the threads of the enclosing parallel_region (all of
+/// them on this thread outside one); a barrier at the end. body must write only to index k.
+template <class Body> void team_for(std::ptrdiff_t n, Body&& body) {
+#if defined(_OPENMP)
+#pragma omp for schedule(static)
+#endif
+  for (std::ptrdiff_t k = 0; k < n; ++k) body(k);
+}
+
+/// parallel_blocks inside a parallel_region: body(begin, end) over the blocks, shared.
+template <class Body> void team_blocks(std::ptrdiff_t n, std::ptrdiff_t block, Body&& body) {
+  const std::ptrdiff_t blocks = (n + block - 1) / block;
+  team_for(blocks, [&](std::ptrdiff_t b) { body(b * block, b * block + block < n ? b * block + block : n); });
+}
+
+/// This thread's rank in the enclosing parallel_region and the team's size (0 and 1 outside one).
+inline int team_rank() noexcept {
+#if defined(_OPENMP)
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+inline int team_size() noexcept {
+#if defined(_OPENMP)
+  return omp_get_num_threads();
+#else
+  return 1;
+#endif
+}
+
 } // namespace icefrac::scene

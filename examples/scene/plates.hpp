@@ -42,40 +42,48 @@ public:
   /// law(particle, const PlateContact&, Vec3 shear_state&) -> force on the particle [N].
   /// The shear state is the plate's own per-particle store, reset when contact is lost.
   template <class Law> void apply(Particles<T>& p, T dt, Law&& law) {
-    const std::size_t n = p.size();
+    prepare(p.size());
+    parallel_for(std::ptrdiff_t(p.size()), [&](std::ptrdiff_t q) { push(p, dt, law, std::size_t(q)); });
+    sum_reaction();
+  }
+
+  /// apply() in three parts, for a driver's own loop over particles: prepare(n) before the
+  /// loop, push(q) for each particle q (touches particle q only), sum_reaction() after it.
+  void prepare(std::size_t n) {
     if (shear_.size() != n) {
       shear_.assign(n, Vec3<T>::Zero());
       force_.assign(n, Vec3<T>::Zero());
+    }
+  }
+  template <class Law> [[gnu::always_inline]] void push(Particles<T>& p, T dt, Law&& law, std::size_t q) {
+    const T gap = side * (p.position[q][axis] - position);
+    const T r = p.radius[q];
+    if (gap >= r) {
+      shear_[q].setZero();
+      force_[q].setZero();
+      return;
     }
     Vec3<T> nrm = Vec3<T>::Zero();
     nrm[axis] = side;
     Vec3<T> plate_velocity = Vec3<T>::Zero();
     plate_velocity[axis] = velocity;
-    parallel_for(std::ptrdiff_t(n), [&](std::ptrdiff_t qq) {
-      const std::size_t q = std::size_t(qq);
-      const T gap = side * (p.position[q][axis] - position);
-      const T r = p.radius[q];
-      if (gap >= r) {
-        shear_[q].setZero();
-        force_[q].setZero();
-        return;
-      }
-      PlateContact<T> g;
-      g.normal = nrm;
-      g.overlap = r - gap;
-      g.radius = r;
-      const T arm = r - g.overlap / 2;
-      g.point = p.position[q] - arm * nrm;
-      const Vec3<T> vel = p.velocity[q] + p.angular_velocity[q].cross(-arm * nrm) - plate_velocity;
-      g.shear_increment = (vel - vel.dot(nrm) * nrm) * dt;
-      const Vec3<T> f = law(q, static_cast<const PlateContact<T>&>(g), shear_[q]);
-      force_[q] = f;
-      p.force[q] += f;
-      p.torque[q] += (g.point - p.position[q]).cross(f);
-    });
+    PlateContact<T> g;
+    g.normal = nrm;
+    g.overlap = r - gap;
+    g.radius = r;
+    const T arm = r - g.overlap / 2;
+    g.point = p.position[q] - arm * nrm;
+    const Vec3<T> vel = p.velocity[q] + p.angular_velocity[q].cross(-arm * nrm) - plate_velocity;
+    g.shear_increment = (vel - vel.dot(nrm) * nrm) * dt;
+    const Vec3<T> f = law(q, static_cast<const PlateContact<T>&>(g), shear_[q]);
+    force_[q] = f;
+    p.force[q] += f;
+    p.torque[q] += (g.point - p.position[q]).cross(f);
+  }
+  void sum_reaction() noexcept {
     reaction = T(0);
     touching = 0;
-    for (std::size_t q = 0; q < n; ++q) { // fixed order: the same sum on any thread count
+    for (std::size_t q = 0; q < force_.size(); ++q) { // fixed order: the same sum on any thread count
       reaction += force_[q][axis] * side;
       touching += force_[q][axis] != T(0);
     }
