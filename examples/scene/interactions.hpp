@@ -61,24 +61,52 @@ template <class T> struct SphereContact {
 /// avoidGranularRatcheting, after McNamara et al.): the translation difference scaled by
 /// (r_i + r_j) / distance and the spins acting on the radii, not on the contact-point arms, so
 /// that a closed cycle of rotations and normal motions leaves no shear behind.
+template <class T> struct SphereNormal {
+  Vec3<T> normal; // unit vector from i to j
+  T distance;     // between centres [m]
+  T inverse;      // 1 / distance [1/m] (0 for coincident centres)
+};
+
+/// The part of sphere_contact with the long latencies (a sqrt and a division): computed for a
+/// block of interactions before the rest, so that the processor overlaps them.
+template <class T> [[gnu::always_inline]] inline SphereNormal<T> sphere_normal(const Particles<T>& p, int i, int j) noexcept {
+  SphereNormal<T> s;
+  const Vec3<T> d = p.position[std::size_t(j)] - p.position[std::size_t(i)];
+  s.distance = d.norm();
+  s.inverse = s.distance > T(0) ? T(1) / s.distance : T(0);
+  s.normal = s.distance > T(0) ? Vec3<T>(d * s.inverse) : Vec3<T>::UnitX();
+  return s;
+}
+
+/// Geometry of spheres i, j at this step, given their sphere_normal and the normal of the previous
+/// step. Velocities are the leapfrog half-step ones, so shear_increment = (tangential relative
+/// velocity) dt. The relative velocity is Yade's ratcheting-free form (Ig2_Sphere_Sphere_ScGeom
+/// with its default avoidGranularRatcheting, after McNamara et al.): the translation difference
+/// scaled by (r_i + r_j) / distance and the spins acting on the radii, not on the contact-point
+/// arms, so that a closed cycle of rotations and normal motions leaves no shear behind.
 template <class T>
-[[gnu::always_inline]] inline SphereContact<T> sphere_contact(const Particles<T>& p, int i, int j, const Vec3<T>& previous_normal, T dt) noexcept {
+[[gnu::always_inline]] inline SphereContact<T> sphere_contact(const Particles<T>& p, int i, int j, const SphereNormal<T>& s,
+                                                               const Vec3<T>& previous_normal, T dt) noexcept {
   SphereContact<T> g;
   const std::size_t a = std::size_t(i), b = std::size_t(j);
-  const Vec3<T> d = p.position[b] - p.position[a];
-  g.distance = d.norm();
-  const T inv = g.distance > T(0) ? T(1) / g.distance : T(0);
-  g.normal = g.distance > T(0) ? Vec3<T>(d * inv) : Vec3<T>::UnitX();
+  g.distance = s.distance;
+  g.normal = s.normal;
   const T ri = p.radius[a], rj = p.radius[b];
   g.penetration = ri + rj - g.distance;
   g.point = p.position[a] + (ri - g.penetration / 2) * g.normal;
-  const T alpha = (ri + rj) * inv;
+  const T alpha = (ri + rj) * s.inverse;
   const Vec3<T> rel = (p.velocity[b] - p.velocity[a]) * alpha - p.angular_velocity[b].cross(rj * g.normal) -
                       p.angular_velocity[a].cross(ri * g.normal);
   g.shear_increment = (rel - g.normal.dot(rel) * g.normal) * dt;
   g.normal_rotation = previous_normal.cross(g.normal);
   g.twist = (T(0.5) * dt * g.normal.dot(p.angular_velocity[a] + p.angular_velocity[b])) * g.normal;
   return g;
+}
+
+/// Both parts at once.
+template <class T>
+[[gnu::always_inline]] inline SphereContact<T> sphere_contact(const Particles<T>& p, int i, int j, const Vec3<T>& previous_normal, T dt) noexcept {
+  return sphere_contact(p, i, j, sphere_normal(p, i, j), previous_normal, dt);
 }
 
 template <class T, class State> class Interactions {
@@ -113,27 +141,25 @@ public:
 
   /// compute_spheres inside a parallel_region (the interactions shared among its threads, a
   /// barrier at the end); prepare() must have been called before the region. In blocks of
-  /// `block` interactions: first the geometries of the block (short independent chains through
-  /// sqrt and a division, which the processor overlaps), then the laws.
+  /// `block` interactions: first the sphere_normal of the block (short independent chains through
+  /// a sqrt and a division, which the processor overlaps), then the rest and the laws.
   template <class Law> void compute_spheres_in_team(const Particles<T>& p, T dt, Law&& law) {
     team_blocks(std::ptrdiff_t(size()), block, [&](std::ptrdiff_t begin, std::ptrdiff_t end) {
-      SphereContact<T> g[block];
-      for (std::ptrdiff_t kk = begin; kk < end; ++kk) {
-        const std::size_t k = std::size_t(kk);
-        if (!alive[k]) continue;
-        const Pair pr = pair[k];
-        SphereContact<T>& gk = g[kk - begin];
-        gk = sphere_contact(p, pr.i, pr.j, normal[k], dt);
-        if (normal[k].isZero()) gk.normal_rotation.setZero(); // first step: nothing to carry over
-        normal[k] = gk.normal;
-      }
+      SphereNormal<T> s[block];
+      for (std::ptrdiff_t kk = begin; kk < end; ++kk)
+        if (alive[std::size_t(kk)]) s[kk - begin] = sphere_normal(p, pair[std::size_t(kk)].i, pair[std::size_t(kk)].j);
       for (std::ptrdiff_t kk = begin; kk < end; ++kk) {
         const std::size_t k = std::size_t(kk);
         if (!alive[k]) { clear(k); continue; }
-        const SphereContact<T>& gk = g[kk - begin];
-        const auto r = law(k, gk, state[k]);
+        const Pair pr = pair[k];
+        const Vec3<T> previous = normal[k];
+        SphereContact<T> g = sphere_contact(p, pr.i, pr.j, s[kk - begin], previous, dt);
+        if (previous[0] == T(0) && previous[1] == T(0) && previous[2] == T(0))
+          g.normal_rotation.setZero(); // first step: nothing to carry over
+        normal[k] = g.normal;
+        const auto r = law(k, static_cast<const SphereContact<T>&>(g), state[k]);
         if constexpr (std::is_same_v<std::decay_t<decltype(r)>, SphereForce<T>>)
-          store_central(k, p, gk, r);
+          store_central(k, p, g, r);
         else
           store(k, p, r);
       }
