@@ -248,9 +248,9 @@ inline Result run(const Options& o, const Hooks& hooks = {}) {
   const auto wall = WallContact<T>::make(mat.young, mat.poisson, mat.friction_angle); // non-cohesive CPM wall
 
   // the CPM law on one interaction (CPM.md "Every step"); Fn n + Fs on i at the contact point
+  // (a SphereForce: the kit takes the torques from the arms along the normal)
   const auto cpm = [&](std::size_t k, const SphereContact<T>& g, Link& l) __attribute__((always_inline)) {
-    PairForce<T> f;
-    f.point = g.point;
+    SphereForce<T> f;
     if (!l.cohesive && !l.touching) { // a candidate contact: CPM interaction only once touching
       if (g.penetration <= 0) return f;
       l.touching = true;
