@@ -192,14 +192,17 @@ public:
   /// which is the same as adding them to a reset force: 0 + f == f, f is never -0).
   [[gnu::always_inline]] void sum(std::size_t q, Vec3<T>& force, Vec3<T>& torque) const noexcept {
     Vec3<T> f = Vec3<T>::Zero(), t = Vec3<T>::Zero(); // in registers: force may alias the store
-    for (std::uint32_t s = start_[q]; s < start_[q + 1]; ++s) {
-      // branch-free: the side (i or j) is as good as random, a branch on it mispredicts half the
-      // time; the multiplication by +-1 is exact, so this is the sum f +- force of before
-      const std::uint32_t e = entry_[s];
-      const Stored& r = stored_[e >> 1];
-      const std::uint32_t side = e & 1u; // 1: particle is j, it receives -force
-      f += T(1 - 2 * int(side)) * r.force;
-      t += r.torque[side];
+    // q's interactions as j, then as i, each in ascending k: for interactions numbered by (i, j)
+    // with i < j, as bond_pairs gives them, this is the ascending order of all of them
+    for (std::uint32_t s = start_[q]; s < split_[q]; ++s) {
+      const Stored& r = stored_[entry_[s]];
+      f -= r.force;
+      t += r.torque[1];
+    }
+    for (std::uint32_t s = split_[q]; s < start_[q + 1]; ++s) {
+      const Stored& r = stored_[entry_[s]];
+      f += r.force;
+      t += r.torque[0];
     }
     force = f;
     torque = t;
@@ -279,25 +282,30 @@ private:
     if (!r.keep) alive[k] = 0;
   }
   void rebuild_incidence(std::size_t n) {
-    // entries are 2 k + side in 32 bits: at most 2^31 interactions
+    // 32-bit entries and offsets (two per interaction): at most 2^31 interactions
     check::require(size() < (std::size_t(1) << 31), "interactions", double(size()), "[0, 2^31)");
     start_.assign(n + 1, 0);
+    split_.assign(n, 0);
     for (const Pair& pr : pair) {
       ++start_[std::size_t(pr.i) + 1];
       ++start_[std::size_t(pr.j) + 1];
+      ++split_[std::size_t(pr.j)];
     }
-    for (std::size_t q = 0; q < n; ++q) start_[q + 1] += start_[q];
+    for (std::size_t q = 0; q < n; ++q) {
+      start_[q + 1] += start_[q];
+      split_[q] += start_[q];
+    }
     entry_.resize(2 * size());
-    std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
-    for (std::size_t k = 0; k < size(); ++k) { // ascending k: a fixed summation order
-      entry_[fill[std::size_t(pair[k].i)]++] = std::uint32_t(k) << 1;
-      entry_[fill[std::size_t(pair[k].j)]++] = (std::uint32_t(k) << 1) | 1u;
+    std::vector<std::uint32_t> as_j(start_.begin(), start_.end() - 1), as_i(split_);
+    for (std::size_t k = 0; k < size(); ++k) { // ascending k on each side: a fixed summation order
+      entry_[as_i[std::size_t(pair[k].i)]++] = std::uint32_t(k);
+      entry_[as_j[std::size_t(pair[k].j)]++] = std::uint32_t(k);
     }
     stale_ = false;
   }
 
   std::vector<Stored> stored_;
-  std::vector<std::uint32_t> start_, entry_;
+  std::vector<std::uint32_t> start_, split_, entry_; // q's entries: [start_, split_) as j, [split_, start_ + 1) as i
   bool stale_ = true;
 };
 
