@@ -35,7 +35,11 @@ template <class T> void reset_forces(Particles<T>& p) {
 }
 
 namespace detail {
-template <class T> T sign(T v) noexcept { return T((v > T(0)) - (v < T(0))); }
+/// 1 - damping sign(v) as a select of the three values (exactly the numbers of the product
+/// 1 - d sign(v): 1 - d, 1 + d or 1), without an integer sign and its conversion.
+template <class T> [[gnu::always_inline]] inline T damping_factor(T v, T less, T more) noexcept {
+  return v > T(0) ? less : (v < T(0) ? more : T(1));
+}
 } // namespace detail
 
 /// One step of particle q: v(t + dt/2) = v(t - dt/2) + dt a(t), x(t + dt) = x(t) + dt v(t + dt/2)
@@ -50,8 +54,9 @@ template <class T> [[gnu::always_inline]] inline void integrate(Particles<T>& p,
   const std::uint8_t blocked = p.blocked[q];
   if (blocked != dof::all) {
     Vec3<T> a = p.force[q] / p.mass[q] + nw.gravity;
+    const T less = T(1) - nw.damping, more = T(1) + nw.damping; // 1 - d sign(a v) for sign +1, -1
     if (nw.damping > T(0))
-      for (int k = 0; k < 3; ++k) a[k] *= T(1) - nw.damping * detail::sign(a[k] * (v[k] + T(0.5) * dt * a[k]));
+      for (int k = 0; k < 3; ++k) a[k] *= detail::damping_factor(a[k] * (v[k] + T(0.5) * dt * a[k]), less, more);
     for (int k = 0; k < 3; ++k)
       if (!(blocked & dof::along(k))) v[k] += dt * a[k];
     const Vec3<T>& I = p.inertia[q];
@@ -65,7 +70,7 @@ template <class T> [[gnu::always_inline]] inline void integrate(Particles<T>& p,
       alpha = R * mb.cwiseQuotient(I);
     }
     if (nw.damping > T(0))
-      for (int k = 0; k < 3; ++k) alpha[k] *= T(1) - nw.damping * detail::sign(alpha[k] * (w[k] + T(0.5) * dt * alpha[k]));
+      for (int k = 0; k < 3; ++k) alpha[k] *= detail::damping_factor(alpha[k] * (w[k] + T(0.5) * dt * alpha[k]), less, more);
     for (int k = 0; k < 3; ++k)
       if (!(blocked & std::uint8_t(dof::rx << k))) w[k] += dt * alpha[k];
     if (nw.planar) {
