@@ -1,4 +1,5 @@
-// The same scene on 1 and 2 threads gives bit-identical particles and plate reactions.
+// The same scene on 1 and 2 threads gives bit-identical particles and plate reactions, with one
+// parallel region a loop and with one a step (the drivers' fused pass over the particles).
 #include "linear_spring.hpp"
 #include "support.hpp"
 
@@ -16,7 +17,9 @@ template <class T> struct Run {
   std::vector<T> reaction;
 };
 
-template <class T> Run<T> compress(int threads) {
+// fused: one parallel_region a step, the interactions then each particle's sum, plate pushes
+// and leapfrog in one pass (the cylinder driver's step); else the kit's separate loops
+template <class T> Run<T> compress(int threads, bool fused = false) {
   set_threads(threads);
   const auto saved = parallel_threshold;
   parallel_threshold = 8; // force the parallel paths on this small scene
@@ -35,12 +38,29 @@ template <class T> Run<T> compress(int threads) {
   Run<T> out;
   const T dt = T(2e-7);
   for (int n = 0; n < 300; ++n) {
-    reset_forces(p);
-    bonds.compute_spheres(p, dt, law);
-    bonds.apply(p);
-    bottom.apply(p, dt, wall);
-    lid.apply(p, dt, wall);
-    leapfrog(p, nw, dt);
+    if (fused) {
+      bonds.prepare(p.size());
+      bottom.prepare(p.size());
+      lid.prepare(p.size());
+      parallel_region(std::ptrdiff_t(bonds.size()), [&] {
+        bonds.compute_spheres_in_team(p, dt, law);
+        team_for(std::ptrdiff_t(p.size()), [&](std::ptrdiff_t q) {
+          bonds.sum(std::size_t(q), p.force[std::size_t(q)], p.torque[std::size_t(q)]);
+          bottom.push(p, dt, wall, std::size_t(q));
+          lid.push(p, dt, wall, std::size_t(q));
+          integrate(p, nw, dt, std::size_t(q));
+        });
+      });
+      bottom.sum_reaction();
+      lid.sum_reaction();
+    } else {
+      reset_forces(p);
+      bonds.compute_spheres(p, dt, law);
+      bonds.apply(p);
+      bottom.apply(p, dt, wall);
+      lid.apply(p, dt, wall);
+      leapfrog(p, nw, dt);
+    }
     lid.move(dt);
     out.reaction.push_back(lid.reaction);
   }
@@ -61,4 +81,19 @@ TEMPLATE_TEST_CASE("a compressed bonded specimen is bit-identical on 1 and 2 thr
   CHECK(one.reaction.back() > T(0)); // the lid did press on the specimen
   const Run<T> again = compress<T>(2);
   CHECK(again.x == two.x);
+}
+
+// The fused step does the same operations per particle in the same order (a sum assigned from
+// zero is the sum added to a reset force: 0 + f == f), so it is bit-identical to the separate
+// loops, on any thread count.
+TEMPLATE_TEST_CASE("one parallel region a step gives the separate loops' results bit for bit", "[scene][determinism]", float, double) {
+  using T = TestType;
+  const Run<T> loops = compress<T>(1), one = compress<T>(1, true), two = compress<T>(2, true);
+  REQUIRE(one.x.size() > 50);
+  CHECK(one.x == loops.x);
+  CHECK(one.w == loops.w);
+  CHECK(one.reaction == loops.reaction);
+  CHECK(two.x == one.x);
+  CHECK(two.w == one.w);
+  CHECK(two.reaction == one.reaction);
 }
