@@ -91,9 +91,8 @@ template <class T> void cpm_interaction_pass(benchmark::State& state, bool curve
   Specimen<T> sp(curve);
   const auto law = CpmBond<T>::make(grinevich2023_ice<T>());
   const T dt = T(1.3e-6);
-  const auto cpm = [&](std::size_t, const SphereContact<T>& g, Bond<T>& b) {
-    PairForce<T> f;
-    f.point = g.point;
+  const auto cpm = [&](std::size_t, const SphereContact<T>& g, Bond<T>& b) __attribute__((always_inline)) {
+    SphereForce<T> f; // at the contact point, torques from the arms (as the cylinder driver's law)
     const Vec3<T> eps_t = g.rotate(b.eps_t) + g.shear_increment * b.inv_length;
     const CpmResult<T> r = law.update(b.cpm, (g.distance - b.length) * b.inv_length, eps_t);
     b.cpm = r.state;

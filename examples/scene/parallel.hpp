@@ -72,6 +72,8 @@ template <class Body> void parallel_region(std::ptrdiff_t n, Body&& body) {
     body();
     return;
   }
+#else
+  (void)n;
 #endif
   body();
 }
