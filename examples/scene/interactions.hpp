@@ -5,7 +5,8 @@
 //
 // The force law is not part of the kit. A driver passes a callable
 //   PairForce<T> law(std::size_t k, const SphereContact<T>& g, State& s)
-// (or, for non-spherical bodies, law(k, Pair, State&) through compute()).
+// (a SphereForce for a central force at the contact point; for non-spherical bodies,
+// law(k, Pair, State&) -> PairForce through compute()).
 #include "neighbours.hpp"
 #include "parallel.hpp"
 #include "particles.hpp"
@@ -55,12 +56,7 @@ template <class T> struct SphereContact {
   }
 };
 
-/// Geometry of spheres i, j at this step, given the normal of the previous step. Velocities are
-/// the leapfrog half-step ones, so shear_increment = (tangential relative velocity) dt. The
-/// relative velocity is Yade's ratcheting-free form (Ig2_Sphere_Sphere_ScGeom with its default
-/// avoidGranularRatcheting, after McNamara et al.): the translation difference scaled by
-/// (r_i + r_j) / distance and the spins acting on the radii, not on the contact-point arms, so
-/// that a closed cycle of rotations and normal motions leaves no shear behind.
+/// The normal and distance of two spheres (the first part of sphere_contact).
 template <class T> struct SphereNormal {
   Vec3<T> normal; // unit vector from i to j
   T distance;     // between centres [m]
@@ -177,7 +173,7 @@ public:
   }
 
   /// Adds the stored forces and torques to p.force / p.torque, each particle summing its own
-  /// interactions in ascending order (parallel over particles, deterministic).
+  /// interactions in a fixed order (parallel over particles, deterministic; see sum()).
   void apply(Particles<T>& p) const {
     parallel_for(std::ptrdiff_t(p.size()), [&](std::ptrdiff_t q) {
       Vec3<T> f, t;

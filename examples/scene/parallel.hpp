@@ -43,23 +43,6 @@ template <class Body> void parallel_for(std::ptrdiff_t n, Body&& body) {
   for (std::ptrdiff_t k = 0; k < n; ++k) body(k);
 }
 
-/// body(begin, end) over consecutive blocks [begin, end) of at most `block` indices covering
-/// [0, n), in parallel when n is large enough; body must write only to the indices of its block.
-/// For loops whose iterations are long dependent chains: a block lets them run in phases
-/// (all geometries, then all laws) whose short iterations the processor overlaps.
-template <class Body> void parallel_blocks(std::ptrdiff_t n, std::ptrdiff_t block, Body&& body) {
-  const std::ptrdiff_t blocks = (n + block - 1) / block;
-  const auto run = [&](std::ptrdiff_t b) { body(b * block, b * block + block < n ? b * block + block : n); };
-#if defined(_OPENMP)
-  if (n >= parallel_threshold) {
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t b = 0; b < blocks; ++b) run(b);
-    return;
-  }
-#endif
-  for (std::ptrdiff_t b = 0; b < blocks; ++b) run(b);
-}
-
 /// One parallel region for several loops (a whole step): body() runs once on every thread of
 /// the team, in parallel when n is large enough (else on this thread alone). Inside it,
 /// team_for / team_blocks share their iterations among the team and end with a barrier; code
@@ -87,25 +70,21 @@ template <class Body> void team_for(std::ptrdiff_t n, Body&& body) {
   for (std::ptrdiff_t k = 0; k < n; ++k) body(k);
 }
 
-/// parallel_blocks inside a parallel_region: body(begin, end) over the blocks, shared.
+/// body(begin, end) over consecutive blocks [begin, end) of at most `block` indices covering
+/// [0, n), the blocks shared as team_for shares its indices; body must write only to the indices
+/// of its block. For loops whose iterations are long dependent chains: a block lets them run in
+/// phases (all normals, then the rest) whose short iterations the processor overlaps.
 template <class Body> void team_blocks(std::ptrdiff_t n, std::ptrdiff_t block, Body&& body) {
   const std::ptrdiff_t blocks = (n + block - 1) / block;
   team_for(blocks, [&](std::ptrdiff_t b) { body(b * block, b * block + block < n ? b * block + block : n); });
 }
 
-/// This thread's rank in the enclosing parallel_region and the team's size (0 and 1 outside one).
+/// This thread's rank in the enclosing parallel_region (0 outside one).
 inline int team_rank() noexcept {
 #if defined(_OPENMP)
   return omp_get_thread_num();
 #else
   return 0;
-#endif
-}
-inline int team_size() noexcept {
-#if defined(_OPENMP)
-  return omp_get_num_threads();
-#else
-  return 1;
 #endif
 }
 
