@@ -40,6 +40,7 @@
 //                                                          has_smooth_part
 //  optional (yield_traits<Y>):
 //   y.smooth_potential(p)         PrincipalDerivatives<T>  G's [smooth_yield(p)]
+//   y.smooth_yield_value(p)       T            smooth_yield(p).value alone [that]
 //   Y::plausible_active_set(m)    bool, constexpr  false for active sets (bit mask over the
 //                                                  smooth part, then the planes) that cannot
 //                                                  occur: the return skips them [true]
@@ -173,6 +174,10 @@ template <class Y> struct yield_traits {
     if constexpr (requires { y.smooth_potential(p); }) return y.smooth_potential(p);
     else return y.smooth_yield(p);
   }
+  static T smooth_yield_value(const Y& y, const Vec3<T>& p) noexcept {
+    if constexpr (requires { y.smooth_yield_value(p); }) return y.smooth_yield_value(p);
+    else return y.smooth_yield(p).value;
+  }
   static constexpr bool plausible_active_set(unsigned mask) noexcept {
     if constexpr (requires { Y::plausible_active_set(0u); }) return Y::plausible_active_set(mask);
     else return true;
@@ -185,7 +190,7 @@ template <class Y> struct yield_traits {
   /// max(smooth part, planes) at sorted principal values p (what the implicit return solves).
   static T max_over_parts(const Y& y, const Vec3<T>& p) noexcept {
     T F = -std::numeric_limits<T>::infinity();
-    if constexpr (Y::has_smooth_part) F = y.smooth_yield(p).value;
+    if constexpr (Y::has_smooth_part) F = smooth_yield_value(y, p);
     for (int i = 0; i < Y::plane_count; ++i) {
       const auto pl = plane(y, i);
       F = std::max(F, pl.normal.dot(p) - pl.offset);

@@ -114,7 +114,13 @@ bool active_set_solve(const Eigen::Matrix<T, N, N>& J, Eigen::Matrix<T, N, C>& X
     for (int c = 0; c < k; ++c) S(r, c) = J(3 + r, 3 + c) - Cr.dot(Z.col(c).transpose());
     for (int j = 0; j < ncols; ++j) R(r, j) = X(3 + r, j) - Cr.dot(Y.col(j).transpose());
   }
-  if (!small_solve<T, 4, C>(S, R, k, ncols)) {
+  if (k == 1) { // a scalar Schur complement (one active surface): no elimination
+    if (!(std::abs(S(0, 0)) > T(0))) { // small_solve's test for n = 1
+      Eigen::Matrix<T, N, N> Jw = J;
+      return small_solve<T, N, C>(Jw, X, m, ncols);
+    }
+    for (int j = 0; j < ncols; ++j) R(0, j) /= S(0, 0);
+  } else if (!small_solve<T, 4, C>(S, R, k, ncols)) {
     Eigen::Matrix<T, N, N> Jw = J;
     return small_solve<T, N, C>(Jw, X, m, ncols);
   }
@@ -322,7 +328,7 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
   constexpr int n = 1 + np;
   T scale = trial.cwiseAbs().maxCoeff();
   std::array<T, n> f_tr;
-  f_tr[0] = y.smooth_yield(trial).value;
+  f_tr[0] = yield_traits<Y>::smooth_yield_value(y, trial);
   for (int i = 0; i < np; ++i) {
     const auto p = yield_traits<Y>::plane(y, i);
     f_tr[1 + i] = p.normal.dot(trial) - p.offset;
@@ -485,14 +491,17 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
       bool ok = sig[0] >= sig[1] - tol_f && sig[1] >= sig[2] - tol_f;
       for (int c = 0; c < k; ++c)
         if (lam[c] < -tol_l * ls) ok = false;
-      T dummy_f;
-      Vec3<T> dn, dg;
-      Mat3<T> dH;
       const T phi = std::max(f0_last, T(0)); // the last system() call was at sig
       for (int i = 0; i < n && ok; ++i)
         if (!(mask & (1u << i))) {
-          eval(i, sig, dummy_f, dn, dg, dH);
-          if (dummy_f > phi + tol_f) ok = false;
+          T fi;
+          if (i == 0) {
+            fi = yield_traits<Y>::smooth_yield_value(y, sig);
+          } else {
+            const auto p = yield_traits<Y>::plane(y, i - 1);
+            fi = p.normal.dot(sig) - p.offset;
+          }
+          if (fi > phi + tol_f) ok = false;
         }
       if (!ok) continue;
       out.stress = sig;

@@ -78,6 +78,7 @@ template <class T> AbboSloanCoefficients<T> abbo_sloan_coefficients(T sin_angle,
 template <class T> struct AbboSloanLode {
   T sin_angle = 0;   ///< sin(phi) or sin(psi)
   T x_T = 1;         ///< sin(3 theta_T); |x| <= x_T is plain MC
+  T sin_T = T(0.5);  ///< sin(theta_T): the same bound on sin(theta)
   T A[2]{}, B[2]{}, C[2]{}; ///< rounding coefficients, [0] for theta > theta_T, [1] for theta < -theta_T
 
   /// sin_angle in [0, 1), theta_T [rad] in (0, pi/6).
@@ -85,6 +86,7 @@ template <class T> struct AbboSloanLode {
     AbboSloanLode f;
     f.sin_angle = sin_angle;
     f.x_T = std::sin(T(3) * theta_T);
+    f.sin_T = std::sin(theta_T);
     for (int side = 0; side < 2; ++side) {
       const auto k = abbo_sloan_coefficients(sin_angle, theta_T, side == 0 ? 1 : -1);
       f.A[side] = k.A;
@@ -373,12 +375,16 @@ public:
 
   /// The rounded surface in principal space: F, dF/dsigma_p, d2F/dsigma_p2.
   PrincipalDerivatives<T> smooth_yield(const Vec3<T>& p) const noexcept {
-    auto d = principal_rounded(lode_F_, this->sin_phi_, b_F_, p);
+    auto d = principal_rounded<true>(lode_F_, this->sin_phi_, b_F_, p);
     d.value -= this->k_;
     return d;
   }
+  /// smooth_yield(p).value without the derivatives (the yield checks).
+  T smooth_yield_value(const Vec3<T>& p) const noexcept {
+    return principal_rounded<false>(lode_F_, this->sin_phi_, b_F_, p).value - this->k_;
+  }
   PrincipalDerivatives<T> smooth_potential(const Vec3<T>& p) const noexcept {
-    return principal_rounded(lode_G_, this->sin_psi_, b_G_, p);
+    return principal_rounded<true>(lode_G_, this->sin_psi_, b_G_, p);
   }
 
 private:
@@ -427,38 +433,75 @@ private:
     return out;
   }
 
+  /// F + c cos(phi) (or G + const) in principal space, with dF/dp and d2F/dp2 if `derivatives`.
+  template <bool derivatives>
   static PrincipalDerivatives<T> principal_rounded(const AbboSloanLode<T>& lode, T s_angle, T b,
                                                    const Vec3<T>& p) noexcept {
     PrincipalDerivatives<T> out;
     const T mean = (p[0] + p[1] + p[2]) / T(3);
     Vec3<T> s = p - Vec3<T>::Constant(mean);
     const T scale = s.cwiseAbs().maxCoeff();
-    out.gradient.setConstant(s_angle / T(3));
     const T j2_unscaled = ((p[0] - p[1]) * (p[0] - p[1]) + (p[1] - p[2]) * (p[1] - p[2]) + (p[2] - p[0]) * (p[2] - p[0]));
     if (!(scale > T(0)) || !(j2_unscaled > T(0))) {
       out.value = mean * s_angle + b;
-      out.hessian.setZero();
-      if (b > T(0)) {
-        T g, g1, g2;
-        lode.eval(T(0), g, g1, g2);
-        out.hessian = (g * g / (T(2) * b)) * (Mat3<T>::Identity() - Mat3<T>::Constant(T(1) / T(3)));
+      if constexpr (derivatives) {
+        out.gradient.setConstant(s_angle / T(3));
+        out.hessian.setZero();
+        if (b > T(0)) {
+          T g, g1, g2;
+          lode.eval(T(0), g, g1, g2);
+          out.hessian = (g * g / (T(2) * b)) * (Mat3<T>::Identity() - Mat3<T>::Constant(T(1) / T(3)));
+        }
       }
       return out;
     }
     s /= scale;
-    const T j2 = s.squaredNorm() / T(2), j3 = s[0] * s[1] * s[2];
-    const auto c = detail::RoundedChain<T>::make(lode, j2, j3, b / scale);
-    const Vec3<T> t = s.cwiseProduct(s) - Vec3<T>::Constant(T(2) / T(3) * j2);
-    out.value = mean * s_angle + scale * c.rho;
-    out.gradient += c.r2 * s + c.r3 * t;
-    const Mat3<T> P = Mat3<T>::Identity() - Mat3<T>::Constant(T(1) / T(3));
-    // dt_a/dsigma_b = 2 s_a (delta_ab - 1/3) - 2/3 s_b
-    Mat3<T> T4 = T(2) * s.asDiagonal() * P;
-    T4 -= (T(2) / T(3)) * Vec3<T>::Ones() * s.transpose();
-    out.hessian = (c.r2 * P + c.r3 * T4 + c.r22 * s * s.transpose() + c.r23 * (s * t.transpose() + t * s.transpose()) +
-                   c.r33 * t * t.transpose()) /
-                  scale;
-    return out;
+    const T j2 = s.squaredNorm() / T(2), bh = b / scale;
+    // Within the transition angle K is plain Mohr-Coulomb, and sqrt(J2) K is linear in the
+    // sorted deviator, L = (s_1 - s_3)/2 - sin(angle) s_2/2 (sqrt(J2) cos(theta) = (s_1 - s_3)/2,
+    // sqrt(J2) sin(theta) = sqrt(3) s_2/2): no asin, sin or cos, and the Hessian of
+    // sqrt(L^2 + b^2) is rank one. The zone test |sin(theta)| <= sin(theta_T) squared.
+    int hi = 0, lo = 0;
+    for (int i = 1; i < 3; ++i) {
+      if (s[i] > s[hi]) hi = i;
+      if (s[i] < s[lo]) lo = i;
+    }
+    const int mid = 3 - hi - lo;
+    if (hi != lo && T(3) * s[mid] * s[mid] <= T(4) * j2 * lode.sin_T * lode.sin_T) {
+      const T sa = lode.sin_angle;
+      const T L = T(0.5) * (s[hi] - s[lo]) - T(0.5) * sa * s[mid];
+      const T rho = std::sqrt(L * L + bh * bh);
+      out.value = mean * s_angle + scale * rho;
+      if constexpr (derivatives) {
+        Vec3<T> l; // dL/dp: the deviatoric part of (1/2, -sin/2, -1/2) on (hi, mid, lo)
+        l[hi] = T(0.5) + sa / T(6);
+        l[mid] = -sa / T(3);
+        l[lo] = T(-0.5) + sa / T(6);
+        out.gradient = Vec3<T>::Constant(s_angle / T(3)) + (L / rho) * l;
+        out.hessian = (bh * bh / (rho * rho * rho * scale)) * (l * l.transpose());
+      }
+      return out;
+    }
+    const T j3 = s[0] * s[1] * s[2];
+    if constexpr (!derivatives) {
+      T g, g1, g2;
+      lode.eval(sin3_lode_from(j2, j3), g, g1, g2);
+      out.value = mean * s_angle + scale * std::sqrt(j2 * g * g + bh * bh);
+      return out;
+    } else {
+      const auto c = detail::RoundedChain<T>::make(lode, j2, j3, bh);
+      const Vec3<T> t = s.cwiseProduct(s) - Vec3<T>::Constant(T(2) / T(3) * j2);
+      out.value = mean * s_angle + scale * c.rho;
+      out.gradient = Vec3<T>::Constant(s_angle / T(3)) + c.r2 * s + c.r3 * t;
+      const Mat3<T> P = Mat3<T>::Identity() - Mat3<T>::Constant(T(1) / T(3));
+      // dt_a/dsigma_b = 2 s_a (delta_ab - 1/3) - 2/3 s_b
+      Mat3<T> T4 = T(2) * s.asDiagonal() * P;
+      T4 -= (T(2) / T(3)) * Vec3<T>::Ones() * s.transpose();
+      out.hessian = (c.r2 * P + c.r3 * T4 + c.r22 * s * s.transpose() + c.r23 * (s * t.transpose() + t * s.transpose()) +
+                     c.r33 * t * t.transpose()) /
+                    scale;
+      return out;
+    }
   }
 
   T k_max_ = 1;         // max_theta K

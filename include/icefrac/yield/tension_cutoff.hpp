@@ -117,6 +117,11 @@ public:
   {
     return shear_.smooth_yield(p);
   }
+  T smooth_yield_value(const Vec3<T>& p) const noexcept
+    requires Y::has_smooth_part
+  {
+    return traits::smooth_yield_value(shear_, p);
+  }
   PrincipalDerivatives<T> smooth_potential(const Vec3<T>& p) const noexcept
     requires Y::has_smooth_part
   {
