@@ -398,7 +398,8 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
         }
       }
       bool converged = false;
-      MatN J;
+      MatN Jbuf[2]; // the Jacobian at the current point and at the line search's trial point
+      int cur = 0;
       VecN r;
       // residual (and Jacobian) of the active-set system at (sig, mu); the unknown multipliers are
       // mu = lambda 2G [Pa], so that every column of the Jacobian is O(1)
@@ -406,9 +407,10 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
       T f0_last = T(0); // f of the first active surface at the last point evaluated (the current one)
       auto system = [&](const Vec3<T>& sg, const T* lm, VecN& rr, MatN* JJ) {
         Vec3<T> rs = sg - trial;
-        if (JJ) {
-          JJ->setZero();
-          JJ->template topLeftCorner<3, 3>().setIdentity();
+        if (JJ) { // every entry of the leading m x m block is written below but the zero block
+          JJ->template topLeftCorner<3, 3>().setIdentity();  // of the multipliers in rows 4.. (f_c - f_0 has no mu)
+          for (int rw = 4; rw < m; ++rw)
+            for (int cl = 3; cl < m; ++cl) (*JJ)(rw, cl) = T(0);
         }
         T f0 = 0, Lam = 0;
         Vec3<T> n0 = Vec3<T>::Zero();
@@ -421,7 +423,7 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
           rs += (lm[c] / ls) * Dg;
           Lam += lm[c] / ls;
           if (JJ) {
-            JJ->template topLeftCorner<3, 3>() += (lm[c] / ls) * (De * Hg);
+            if (idx[c] == 0) JJ->template topLeftCorner<3, 3>() += (lm[c] / ls) * (De * Hg); // planes: Hg = 0
             JJ->template block<3, 1>(0, 3 + c) = Dg / ls;
           }
           if (c == 0) {
@@ -450,7 +452,7 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
         }
         return std::pair<T, T>(sq, mx);
       };
-      auto [merit, res] = system(sig, lam, r, &J);
+      auto [merit, res] = system(sig, lam, r, &Jbuf[cur]);
       int stalled = 0;
       for (int it = 0; it < 30; ++it) {
         ++out.work.newton_iterations;
@@ -459,18 +461,17 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
           break;
         }
         VecN dx = -r;
-        if (!active_set_solve<T, 3 + n, 1>(J, dx, m, 1)) break;
+        if (!active_set_solve<T, 3 + n, 1>(Jbuf[cur], dx, m, 1)) break;
         // backtracking on |r|^2: the hyperbolic apex and the rounded corners curve strongly
         T alpha = 1;
         Vec3<T> sig_new;
         T lam_new[4] = {0, 0, 0, 0};
         VecN r_new;
-        MatN J_new;
         std::pair<T, T> mr{};
         for (int backtrack = 0; backtrack < 12; ++backtrack) {
           sig_new = sig + alpha * dx.template head<3>();
           for (int c = 0; c < k; ++c) lam_new[c] = lam[c] + alpha * dx[3 + c];
-          mr = system(sig_new, lam_new, r_new, &J_new);
+          mr = system(sig_new, lam_new, r_new, &Jbuf[1 - cur]);
           if (mr.first <= (T(1) - T(1e-4) * alpha) * merit || mr.second <= tol_f) break;
           alpha /= T(2);
         }
@@ -480,7 +481,7 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
         sig = sig_new;
         for (int c = 0; c < k; ++c) lam[c] = lam_new[c];
         r = r_new;
-        J = J_new;
+        cur = 1 - cur;
         merit = mr.first;
         res = mr.second;
       }
@@ -511,7 +512,7 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
         // d x / d sigma_tr = J^-1 [I; 0]: the top block is Q
         Eigen::Matrix<T, 3 + n, 3> X = Eigen::Matrix<T, 3 + n, 3>::Zero();
         X.template topRows<3>().setIdentity();
-        if (active_set_solve<T, 3 + n, 3>(J, X, m, 3)) out.Q = X.template topRows<3>();
+        if (active_set_solve<T, 3 + n, 3>(Jbuf[cur], X, m, 3)) out.Q = X.template topRows<3>();
       }
       return out;
     }
