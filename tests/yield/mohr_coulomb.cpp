@@ -335,3 +335,35 @@ TEMPLATE_TEST_CASE("Lode function K(theta) and the Abbo-Sloan coefficients", "[y
     }
   }
 }
+
+TEMPLATE_TEST_CASE("rounded surface in principal space: the plain zone is the principal-stress form, values alone agree",
+                   "[yield]", float, double) {
+  using T = TestType;
+  std::mt19937_64 rng(11);
+  // without apex rounding, inside the transition angle the rounded F is seed 000 eq 4 itself,
+  // ((1 + sin phi) sigma_1 - (1 - sin phi) sigma_3)/2 - c cos(phi): smooth_yield evaluates it there
+  // from the sorted principal values (no Lode angle), so agreement to a few eps |sigma| is an
+  // equation check; its gradient is the plane's normal, its Hessian zero (no apex term)
+  const T theta_T = deg(T(25));
+  const MohrCoulomb<T, AbboSloan> plain(T(1), deg(T(30)), Rounding<T>{theta_T, T(0)});
+  const MohrCoulomb<T, AbboSloan> apex(T(1), deg(T(30)), deg(T(10)), Rounding<T>{theta_T, T(0.3)});
+  const MohrCoulomb<T> sharp(T(1), deg(T(30)));
+  const T s = std::sin(deg(T(30)));
+  int in_zone = 0;
+  for (int n = 0; n < 2000; ++n) {
+    const Vec3<T> p = principal_values(test::random_sym6<T>(rng, T(3)));
+    const T scale = p.cwiseAbs().maxCoeff() + 1;
+    // plain zone: |theta| <= theta_T with theta from the invariants (its own asin route)
+    if (std::abs(lode_angle(diag<T>(p[0], p[1], p[2]))) <= theta_T * (1 - 1e-3)) {
+      ++in_zone;
+      const auto d = plain.smooth_yield(p);
+      CHECK(d.value == Approx(sharp.principal_value(p)).margin(16 * eps<T> * scale));
+      CHECK((d.gradient - Vec3<T>(T(0.5) * (1 + s), 0, T(-0.5) * (1 - s))).norm() <= 16 * eps<T>);
+      CHECK(d.hessian.norm() == T(0));
+    }
+    // the value-only route (the yield checks) is the same arithmetic as the value with derivatives
+    CHECK(plain.smooth_yield_value(p) == plain.smooth_yield(p).value);
+    CHECK(apex.smooth_yield_value(p) == apex.smooth_yield(p).value);
+  }
+  CHECK(in_zone > 500); // the random spectra do sample the plain zone
+}

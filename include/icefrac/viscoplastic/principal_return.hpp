@@ -320,6 +320,111 @@ PrincipalReturn<T> return_to_planes(const Y& y, const Inelastic& inel, const Vec
   return out;
 }
 
+/// The Newton system of return_to_smooth for the smooth surface alone, its most common active
+/// set, kept in blocks: [A b; c d] (x, mu) with A = I + mu/2G D Hg, b = D g / 2G, c = Phi' n row,
+/// d = -eta/2G row (the general loop's rows and scalings, so the same steps).
+template <class T> struct SmoothAloneSystem {
+  Mat3<T> A;
+  Vec3<T> b, c;
+  T d;
+};
+
+/// J dx = rhs for SmoothAloneSystem by the same scalar Schur complement as active_set_solve, and
+/// its pivoted fallback when A is near singular or the complement is zero.
+template <class T> bool smooth_alone_solve(const SmoothAloneSystem<T>& J, Eigen::Matrix<T, 4, 1>& x) noexcept {
+  const Mat3<T>& A = J.A;
+  Mat3<T> Ai;
+  Ai(0, 0) = A(1, 1) * A(2, 2) - A(1, 2) * A(2, 1);
+  Ai(0, 1) = A(0, 2) * A(2, 1) - A(0, 1) * A(2, 2);
+  Ai(0, 2) = A(0, 1) * A(1, 2) - A(0, 2) * A(1, 1);
+  Ai(1, 0) = A(1, 2) * A(2, 0) - A(1, 0) * A(2, 2);
+  Ai(1, 1) = A(0, 0) * A(2, 2) - A(0, 2) * A(2, 0);
+  Ai(1, 2) = A(0, 2) * A(1, 0) - A(0, 0) * A(1, 2);
+  Ai(2, 0) = A(1, 0) * A(2, 1) - A(1, 1) * A(2, 0);
+  Ai(2, 1) = A(0, 1) * A(2, 0) - A(0, 0) * A(2, 1);
+  Ai(2, 2) = A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0);
+  const T det = A(0, 0) * Ai(0, 0) + A(0, 1) * Ai(1, 0) + A(0, 2) * Ai(2, 0);
+  const T amax = A.cwiseAbs().maxCoeff();
+  T S = T(0);
+  Vec3<T> z, y;
+  if (std::abs(det) > T(1e-4) * amax * amax * amax) {
+    Ai /= det;
+    z = Ai * J.b;
+    y = Ai * x.template head<3>();
+    S = J.d - J.c.dot(z);
+  }
+  if (!(std::abs(S) > T(0))) { // near-singular A or a zero complement: pivoted elimination
+    Eigen::Matrix<T, 4, 4> M;
+    M << A, J.b, J.c.transpose(), J.d;
+    return small_solve<T, 4, 1>(M, x, 4, 1);
+  }
+  const T dmu = (x[3] - J.c.dot(y)) / S;
+  x.template head<3>() = y - z * dmu;
+  x[3] = dmu;
+  return true;
+}
+
+/// return_to_smooth's Newton (same steps, line search, stall and convergence tests) for the
+/// smooth surface alone, on 4 unknowns instead of the general loop's 7x7 of runtime size.
+/// sig and mu hold the start and, when it returns true, the converged point; J is the system there.
+template <class Y, class Inelastic, class T>
+bool smooth_alone_newton(const Y& y, const Inelastic& inel, const Vec3<T>& trial, const Mat3<T>& De, T eta, T tol_f,
+                         Vec3<T>& sig, T& mu, T& f0_last, SmoothAloneSystem<T>& J, int& iterations) noexcept {
+  using Vec4 = Eigen::Matrix<T, 4, 1>;
+  const bool associated = yield_traits<Y>::associated(y);
+  const T ls = De(0, 0) - De(0, 1);
+  const T row = T(1) / (T(1) + eta / ls);
+  auto system = [&](const Vec3<T>& sg, T m, Vec4& rr, SmoothAloneSystem<T>& JJ) {
+    const auto F = y.smooth_yield(sg);
+    Vec3<T> Dg;
+    if (associated) {
+      Dg = De * F.gradient;
+      JJ.A = Mat3<T>::Identity() + (m / ls) * (De * F.hessian);
+    } else {
+      const auto G = yield_traits<Y>::smooth_potential(y, sg);
+      Dg = De * G.gradient;
+      JJ.A = Mat3<T>::Identity() + (m / ls) * (De * G.hessian);
+    }
+    JJ.b = Dg / ls;
+    rr.template head<3>() = sg - trial + (m / ls) * Dg;
+    const T f0 = F.value;
+    rr[3] = ((f0 < T(0) ? f0 : inel.overstress(f0)) - eta * (m / ls)) * row;
+    JJ.c = ((f0 < T(0) ? T(1) : inel.overstress_derivative(f0)) * row) * F.gradient;
+    JJ.d = -(eta / ls) * row;
+    f0_last = f0;
+    return std::pair<T, T>(rr.squaredNorm(), rr.cwiseAbs().maxCoeff());
+  };
+  SmoothAloneSystem<T> Jn;
+  Vec4 r, r_new;
+  auto [merit, res] = system(sig, mu, r, J);
+  int stalled = 0;
+  for (int it = 0; it < 30; ++it) {
+    ++iterations;
+    if (res <= tol_f) return true;
+    Vec4 dx = -r;
+    if (!smooth_alone_solve(J, dx)) return false;
+    T alpha = 1, mu_new = mu;
+    Vec3<T> sig_new;
+    std::pair<T, T> mr{};
+    for (int backtrack = 0; backtrack < 12; ++backtrack) {
+      sig_new = sig + alpha * dx.template head<3>();
+      mu_new = mu + alpha * dx[3];
+      mr = system(sig_new, mu_new, r_new, Jn);
+      if (mr.first <= (T(1) - T(1e-4) * alpha) * merit || mr.second <= tol_f) break;
+      alpha /= T(2);
+    }
+    stalled = alpha < T(1e-3) ? stalled + 1 : 0;
+    if (stalled >= 3 || !sig_new.allFinite()) return false;
+    sig = sig_new;
+    mu = mu_new;
+    r = r_new;
+    J = Jn;
+    merit = mr.first;
+    res = mr.second;
+  }
+  return false;
+}
+
 /// Return to a smooth surface (index 0) plus the planes of Y (indices 1..), Newton per active set.
 template <class Y, class Inelastic, class T>
 PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec3<T>& trial, const Mat3<T>& De, T eta,
@@ -452,9 +557,19 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
         }
         return std::pair<T, T>(sq, mx);
       };
-      auto [merit, res] = system(sig, lam, r, &Jbuf[cur]);
+      if (mask == 1u) { // the smooth surface alone
+        SmoothAloneSystem<T> Js;
+        converged = smooth_alone_newton(y, inel, trial, De, eta, tol_f, sig, lam[0], f0_last, Js, out.work.newton_iterations);
+        if (converged && want_Q) { // the general system at sig for Q below
+          Jbuf[cur].template topLeftCorner<3, 3>() = Js.A;
+          Jbuf[cur].template block<3, 1>(0, 3) = Js.b;
+          Jbuf[cur].template block<1, 3>(3, 0) = Js.c.transpose();
+          Jbuf[cur](3, 3) = Js.d;
+        }
+      }
+      auto [merit, res] = mask == 1u ? std::pair<T, T>(T(0), T(0)) : system(sig, lam, r, &Jbuf[cur]);
       int stalled = 0;
-      for (int it = 0; it < 30; ++it) {
+      for (int it = 0; it < 30 && mask != 1u; ++it) {
         ++out.work.newton_iterations;
         if (res <= tol_f) {
           converged = true;
