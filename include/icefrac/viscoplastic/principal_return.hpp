@@ -78,6 +78,22 @@ bool small_solve(Eigen::Matrix<T, N, N>& A, Eigen::Matrix<T, N, C>& B, int n, in
   return true;
 }
 
+/// The adjugate of the leading 3x3 block of A, by cofactors (A^-1 = adj / det when det is not
+/// small against the block's scale; the callers test that and fall back to pivoting).
+template <class M> Mat3<typename M::Scalar> adjugate3(const M& A) noexcept {
+  Mat3<typename M::Scalar> Ai;
+  Ai(0, 0) = A(1, 1) * A(2, 2) - A(1, 2) * A(2, 1);
+  Ai(0, 1) = A(0, 2) * A(2, 1) - A(0, 1) * A(2, 2);
+  Ai(0, 2) = A(0, 1) * A(1, 2) - A(0, 2) * A(1, 1);
+  Ai(1, 0) = A(1, 2) * A(2, 0) - A(1, 0) * A(2, 2);
+  Ai(1, 1) = A(0, 0) * A(2, 2) - A(0, 2) * A(2, 0);
+  Ai(1, 2) = A(0, 2) * A(1, 0) - A(0, 0) * A(1, 2);
+  Ai(2, 0) = A(1, 0) * A(2, 1) - A(1, 1) * A(2, 0);
+  Ai(2, 1) = A(0, 1) * A(2, 0) - A(0, 0) * A(2, 1);
+  Ai(2, 2) = A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0);
+  return Ai;
+}
+
 /// The active-set Newton system [A B; C E] x = rhs (A the 3x3 stress block, E the k x k multiplier
 /// block, m = 3 + k rows) by its Schur complement: A^-1 from cofactors, then the k x k system
 /// S = E - C A^-1 B. A = I + mu D Hg / 2G is well conditioned at any sensible multiplier; where
@@ -86,16 +102,7 @@ bool small_solve(Eigen::Matrix<T, N, N>& A, Eigen::Matrix<T, N, C>& B, int n, in
 template <class T, int N, int C>
 bool active_set_solve(const Eigen::Matrix<T, N, N>& J, Eigen::Matrix<T, N, C>& X, int m, int ncols) noexcept {
   const int k = m - 3;
-  Mat3<T> Ai;
-  Ai(0, 0) = J(1, 1) * J(2, 2) - J(1, 2) * J(2, 1);
-  Ai(0, 1) = J(0, 2) * J(2, 1) - J(0, 1) * J(2, 2);
-  Ai(0, 2) = J(0, 1) * J(1, 2) - J(0, 2) * J(1, 1);
-  Ai(1, 0) = J(1, 2) * J(2, 0) - J(1, 0) * J(2, 2);
-  Ai(1, 1) = J(0, 0) * J(2, 2) - J(0, 2) * J(2, 0);
-  Ai(1, 2) = J(0, 2) * J(1, 0) - J(0, 0) * J(1, 2);
-  Ai(2, 0) = J(1, 0) * J(2, 1) - J(1, 1) * J(2, 0);
-  Ai(2, 1) = J(0, 1) * J(2, 0) - J(0, 0) * J(2, 1);
-  Ai(2, 2) = J(0, 0) * J(1, 1) - J(0, 1) * J(1, 0);
+  Mat3<T> Ai = adjugate3(J);
   const T det = J(0, 0) * Ai(0, 0) + J(0, 1) * Ai(1, 0) + J(0, 2) * Ai(2, 0);
   const T amax = J.template topLeftCorner<3, 3>().cwiseAbs().maxCoeff();
   if (k < 1 || k > 4 || !(std::abs(det) > T(1e-4) * amax * amax * amax)) {
@@ -333,16 +340,7 @@ template <class T> struct SmoothAloneSystem {
 /// its pivoted fallback when A is near singular or the complement is zero.
 template <class T> bool smooth_alone_solve(const SmoothAloneSystem<T>& J, Eigen::Matrix<T, 4, 1>& x) noexcept {
   const Mat3<T>& A = J.A;
-  Mat3<T> Ai;
-  Ai(0, 0) = A(1, 1) * A(2, 2) - A(1, 2) * A(2, 1);
-  Ai(0, 1) = A(0, 2) * A(2, 1) - A(0, 1) * A(2, 2);
-  Ai(0, 2) = A(0, 1) * A(1, 2) - A(0, 2) * A(1, 1);
-  Ai(1, 0) = A(1, 2) * A(2, 0) - A(1, 0) * A(2, 2);
-  Ai(1, 1) = A(0, 0) * A(2, 2) - A(0, 2) * A(2, 0);
-  Ai(1, 2) = A(0, 2) * A(1, 0) - A(0, 0) * A(1, 2);
-  Ai(2, 0) = A(1, 0) * A(2, 1) - A(1, 1) * A(2, 0);
-  Ai(2, 1) = A(0, 1) * A(2, 0) - A(0, 0) * A(2, 1);
-  Ai(2, 2) = A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0);
+  Mat3<T> Ai = adjugate3(A);
   const T det = A(0, 0) * Ai(0, 0) + A(0, 1) * Ai(1, 0) + A(0, 2) * Ai(2, 0);
   const T amax = A.cwiseAbs().maxCoeff();
   T S = T(0);
