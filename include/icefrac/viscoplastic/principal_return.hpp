@@ -412,7 +412,7 @@ bool smooth_alone_newton(const Y& y, const Inelastic& inel, const Vec3<T>& trial
       alpha /= T(2);
     }
     stalled = alpha < T(1e-3) ? stalled + 1 : 0;
-    if (stalled >= 3 || !sig_new.allFinite()) return false;
+    if (stalled >= 3 || !all_finite(sig_new)) return false;
     sig = sig_new;
     mu = mu_new;
     r = r_new;
@@ -590,7 +590,7 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
         }
         // an active set without a solution stalls the line search: give it up early
         stalled = alpha < T(1e-3) ? stalled + 1 : 0;
-        if (stalled >= 3 || !sig_new.allFinite()) break;
+        if (stalled >= 3 || !all_finite(sig_new)) break;
         sig = sig_new;
         for (int c = 0; c < k; ++c) lam[c] = lam_new[c];
         r = r_new;
