@@ -29,3 +29,7 @@ endforeach()
 # Callgrind harness of the material-point updates (bench/points_profile.sh), not built by default.
 add_executable(icefrac-points-profile EXCLUDE_FROM_ALL points_profile.cpp)
 target_link_libraries(icefrac-points-profile PRIVATE icefrac::icefrac icefrac_warnings)
+
+# Callgrind harness of update_batch against the scalar loop (bench/batch_profile.sh), not built by default.
+add_executable(icefrac-batch-profile EXCLUDE_FROM_ALL batch_profile.cpp)
+target_link_libraries(icefrac-batch-profile PRIVATE icefrac::icefrac icefrac_warnings)
