@@ -4,12 +4,16 @@
 // the native width: 2 doubles or 4 floats with SSE2). What runs in SIMD lanes is what most
 // points of a host's step do: the elastic predictor sigma_tr = sigma + D d eps (seed 000 eq 1),
 // the NaN/Inf guard, and the yield check F(sigma_tr) <= 0 (seed 000 eq 4 with the cap), first
-// by the circumscribed cone of every plane, then exactly from the principal values of the
-// trigonometric closed form (core/invariants.hpp). A lane is declared elastic only when its F is
+// by the circumscribed cone of every plane, then, for the lanes near the surface (neither that
+// cone nor the inscribed one decides), exactly from the principal values of the trigonometric
+// closed form (core/invariants.hpp). A lane is declared elastic only when its F is
 // below -tol, tol far above the rounding of either path's F; every other lane (plastic, near the
 // surface, near a Lode corner where the closed form deflates, non-finite, explicit integrators,
 // rounded surfaces) runs the scalar update. So every result is the scalar path's, bit for bit:
 // elastic lanes compute sigma_tr with the scalar operation sequence (tests/material/batch.cpp).
+// A scalar lane is read from and written to its arrays directly (no result buffer per chunk),
+// and without a tangent requested no tangent is built: the batch costs the scalar update of its
+// plastic points plus the SIMD work of its elastic ones (bench/batch_profile.cpp).
 #include "icefrac/core/invariants.hpp"
 #include "icefrac/core/status.hpp"
 #include "icefrac/elastic/isotropic.hpp"
@@ -62,19 +66,29 @@ template <class Elastic, class Inelastic, class Integrator> constexpr bool batch
   else return !Inelastic::yield_type::has_smooth_part;
 }
 
-/// The planes of a principal surface with their circumscribed cones: n . p <= mean(n) I1 +
-/// |dev n| sqrt(2 J2), so F <= max_i (mean(n_i) I1 + |dev n_i| sqrt(2 J2) - offset_i).
+/// The planes of a principal surface with their cones about the hydrostatic axis. With p the
+/// sorted principal values, n . p = mean(n) I1 + dev n . dev p and |dev p| = sqrt(2 J2), so
+/// F <= max_i (mean(n_i) I1 + |dev n_i| sqrt(2 J2) - offset_i) (the circumscribed cone); and for
+/// a plane whose normal is itself sorted (n_1 >= n_2 >= n_3, dev n inside the sextant of p),
+/// the angle between dev n and dev p is below 60 degrees, so dev n . dev p is at least its value
+/// at the nearer sextant edge, the triaxial compression (1, 1, -2) or extension (2, -1, -1)
+/// direction: F >= mean(n) I1 + min(n . e_TC, n . e_TE) sqrt(2 J2) - offset (the inscribed
+/// cone). The lower bound only sends lanes that are plastic anyway to the scalar update early.
 template <class T, int N> struct BatchPlanes {
   Vec3<T> normal[N];
-  T offset[N], cone_mean[N], cone_radius[N];
+  T offset[N], cone_mean[N], cone_radius[N], inscribed_radius[N];
+  bool sorted[N];
   T offset_max = 0;
   template <class Y> explicit BatchPlanes(const Y& y) noexcept {
+    const Vec3<T> e_tc = Vec3<T>(1, 1, -2) / std::sqrt(T(6)), e_te = Vec3<T>(2, -1, -1) / std::sqrt(T(6));
     for (int i = 0; i < N; ++i) {
       const auto pl = yield_traits<Y>::plane(y, i);
       normal[i] = pl.normal;
       offset[i] = pl.offset;
       cone_mean[i] = pl.normal.sum();
       cone_radius[i] = (pl.normal - Vec3<T>::Constant(pl.normal.mean())).norm() * sqrt2<T>;
+      sorted[i] = pl.normal[0] >= pl.normal[1] && pl.normal[1] >= pl.normal[2];
+      inscribed_radius[i] = std::min(pl.normal.dot(e_tc), pl.normal.dot(e_te)) * sqrt2<T>;
       offset_max = std::max(offset_max, std::abs(pl.offset));
     }
   }
@@ -84,6 +98,75 @@ template <class T> struct BatchPlanes<T, 0> {
   T offset_max = 0;
   template <class Y> explicit BatchPlanes(const Y&) noexcept {}
 };
+
+/// The lanes whose trial stress is proven elastic, F(trial) <= -tol with tol = 1024 eps (sum |trial_k|
+/// + max |offset|), far above the rounding of either path's F, so that the scalar update would
+/// call them elastic too. First the circumscribed cone, from the unscaled J2: an overflow makes it
+/// +inf and the lane undecided, and an underflow is excluded by asking J2 >= min/eps (the terms
+/// lost are then below eps J2). Lanes the inscribed cone proves plastic go to the scalar update
+/// as they are. Only the others, near the surface (or tiny, or hydrostatic), take the exact F
+/// from the principal values of the trigonometric closed form (core/invariants.hpp) of the
+/// deviator scaled by its largest component; near a Lode corner, where the closed form
+/// deflates, they are left to the scalar update, which decides with its own principal solve.
+template <class V, class T, int N> typename V::mask_type batch_elastic(const BatchPlanes<T, N>& planes, const V (&trial)[6],
+                                                                        const V& stress_magnitude) noexcept {
+  using Mask = typename V::mask_type;
+  // below max/16 the sums and differences of components stay finite (squares may overflow to +inf)
+  const Mask in_range = stress_magnitude <= V(std::numeric_limits<T>::max() / T(16));
+  const V mean = (trial[0] + trial[1] + trial[2]) * V(T(1) / T(3));
+  const V d0 = trial[0] - mean, d1 = trial[1] - mean, d2 = trial[2] - mean;
+  const V a = d0 - d1, b = d1 - d2, c = d2 - d0;
+  const V j2 = (a * a + b * b + c * c) * V(T(1) / T(6)) + (trial[3] * trial[3] + trial[4] * trial[4] + trial[5] * trial[5]) * V(T(0.5));
+  const V sq = stdx::sqrt(j2); // sqrt(J2) [Pa]
+  const V tol = V(T(1024) * std::numeric_limits<T>::epsilon()) * (stress_magnitude + V(planes.offset_max));
+  const Mask resolved = in_range && j2 >= V(std::numeric_limits<T>::min() / std::numeric_limits<T>::epsilon()) &&
+                        j2 <= V(std::numeric_limits<T>::max());
+  V bound = V(-std::numeric_limits<T>::infinity());
+  for (int p = 0; p < N; ++p) bound = stdx::max(bound, V(planes.cone_mean[p]) * mean + V(planes.cone_radius[p]) * sq - V(planes.offset[p]));
+  Mask elastic = resolved && bound <= -tol;
+  if (stdx::all_of(elastic)) return elastic;
+  V lower = V(-std::numeric_limits<T>::infinity());
+  for (int p = 0; p < N; ++p)
+    if (planes.sorted[p]) lower = stdx::max(lower, V(planes.cone_mean[p]) * mean + V(planes.inscribed_radius[p]) * sq - V(planes.offset[p]));
+  const Mask near = in_range && !elastic && !(resolved && lower > V(T(0)));
+  if (stdx::none_of(near)) return elastic;
+  // the exact F from principal values: invariants of the deviator scaled by its largest component
+  V s[6] = {d0, d1, d2, trial[3], trial[4], trial[5]};
+  V scale = stdx::abs(s[0]);
+  for (int k = 1; k < 6; ++k) scale = stdx::max(scale, stdx::abs(s[k]));
+  const Mask has_dev = scale > V(0);
+  const V inv_scale = V(T(1)) / stdx::max(scale, V(std::numeric_limits<T>::min()));
+  for (int k = 0; k < 6; ++k) s[k] *= inv_scale;
+  const V sa = s[0] - s[1], sb = s[1] - s[2], sc = s[2] - s[0];
+  const V j2s = (sa * sa + sb * sb + sc * sc) / V(T(6)) + (s[3] * s[3] + s[4] * s[4] + s[5] * s[5]) / V(T(2));
+  // the cone again, from the scaled J2 (tiny and hydrostatic lanes)
+  bound = V(-std::numeric_limits<T>::infinity());
+  const V sq_scaled = stdx::sqrt(j2s) * scale;
+  for (int p = 0; p < N; ++p)
+    bound = stdx::max(bound, V(planes.cone_mean[p]) * mean + V(planes.cone_radius[p]) * sq_scaled - V(planes.offset[p]));
+  Mask decided = near && bound <= -tol;
+  const V j3 = s[0] * s[1] * s[2] + s[3] * s[4] * s[5] * V(inv_sqrt2<T>) - (s[0] * s[3] * s[3] + s[1] * s[4] * s[4] + s[2] * s[5] * s[5]) / V(T(2));
+  const V sqs = stdx::sqrt(stdx::max(j2s, V(std::numeric_limits<T>::min())));
+  const V x = stdx::min(V(T(1.5) * std::sqrt(T(3))) * stdx::abs(j3) / (j2s * sqs), V(T(1)));
+  const V y = isolated_root<V, T>(x);
+  const V mu = V(T(2) / std::sqrt(T(3))) * sqs * y;
+  const V sin2a = (V(T(1)) - y) * (V(T(1)) + y);
+  const V half_gap = sqs * stdx::sqrt(stdx::max(sin2a, V(T(0))));
+  const Mask iso_min = j3 <= V(T(0));
+  V p0 = V(T(0.5)) * mu + half_gap, p1 = V(T(0.5)) * mu - half_gap, p2 = -mu;
+  stdx::where(!iso_min, p0) = mu;
+  stdx::where(!iso_min, p1) = half_gap - V(T(0.5)) * mu;
+  stdx::where(!iso_min, p2) = -V(T(0.5)) * mu - half_gap;
+  p0 = p0 * scale + mean;
+  p1 = p1 * scale + mean;
+  p2 = p2 * scale + mean;
+  V F = V(-std::numeric_limits<T>::infinity());
+  for (int p = 0; p < N; ++p)
+    F = stdx::max(F, V(planes.normal[p][0]) * p0 + V(planes.normal[p][1]) * p1 + V(planes.normal[p][2]) * p2 - V(planes.offset[p]));
+  const Mask closed_form = has_dev && sin2a >= V(separated_pair<T>);
+  decided = decided || (near && closed_form && F <= -tol);
+  return elastic || decided;
+}
 
 } // namespace detail
 
@@ -99,8 +182,8 @@ void update_batch(const Material<Elastic, Inelastic, Integrator>& mat, std::size
   using M = Material<Elastic, Inelastic, Integrator>;
   constexpr bool is_elastic_only = std::is_void_v<Inelastic>;
 
-  auto dt_of = [&](std::size_t i) { return inc.dt ? inc.dt[i] : inc.dt_all; };
-  auto scalar_update = [&](std::size_t i, auto& r) {
+  // one point through the scalar update, read and written in place of its arrays
+  auto scalar_point = [&](std::size_t i) {
     typename M::State s;
     for (int k = 0; k < 6; ++k) {
       s.stress[k] = in.stress[k][i];
@@ -109,23 +192,25 @@ void update_batch(const Material<Elastic, Inelastic, Integrator>& mat, std::size
     s.equivalent_plastic_strain = in.equivalent_plastic_strain[i];
     Sym6<T> de;
     for (int k = 0; k < 6; ++k) de[k] = inc.strain[k][i];
-    if (res.tangent)
-      r = mat.update_with_tangent(s, de, dt_of(i));
-    else
-      static_cast<UpdateResult<T>&>(r) = mat.update(s, de, dt_of(i));
-  };
-  auto store = [&](std::size_t i, const UpdateResultWithTangent<T>& r) {
-    for (int k = 0; k < 6; ++k) {
-      out.stress[k][i] = r.state.stress[k];
-      out.plastic_strain[k][i] = r.state.plastic_strain[k];
-    }
-    out.equivalent_plastic_strain[i] = r.state.equivalent_plastic_strain;
-    res.status[i] = r.status;
-    if (res.work) res.work[i] = r.work;
-    if (res.dissipation) res.dissipation[i] = r.dissipation;
-    if (res.plastic) res.plastic[i] = r.plastic;
-    if (res.tangent)
+    const T dt = inc.dt ? inc.dt[i] : inc.dt_all;
+    auto store = [&](const UpdateResult<T>& r) {
+      for (int k = 0; k < 6; ++k) {
+        out.stress[k][i] = r.state.stress[k];
+        out.plastic_strain[k][i] = r.state.plastic_strain[k];
+      }
+      out.equivalent_plastic_strain[i] = r.state.equivalent_plastic_strain;
+      res.status[i] = r.status;
+      if (res.work) res.work[i] = r.work;
+      if (res.dissipation) res.dissipation[i] = r.dissipation;
+      if (res.plastic) res.plastic[i] = r.plastic;
+    };
+    if (res.tangent) {
+      const auto r = mat.update_with_tangent(s, de, dt);
+      store(r);
       for (int rc = 0; rc < 36; ++rc) res.tangent[std::size_t(rc) * n + i] = r.tangent(rc / 6, rc % 6);
+    } else {
+      store(mat.update(s, de, dt)); // no tangent built or zeroed
+    }
   };
 
   std::size_t i0 = 0;
@@ -145,6 +230,12 @@ void update_batch(const Material<Elastic, Inelastic, Integrator>& mat, std::size
       if constexpr (is_elastic_only) return detail::BatchPlanes<T, 0>(0);
       else return detail::BatchPlanes<T, np>(mat.inelastic().yield());
     }();
+    // one dt for all: gamma dt = 0 (eta = inf) makes every finite point elastic, as in the scalar
+    // update; per-point dt: such points go to the scalar update, which says so itself
+    const bool rate_elastic = [&] {
+      if constexpr (is_elastic_only) return false;
+      else return !inc.dt && !(mat.inelastic().eta(inc.dt_all) < std::numeric_limits<T>::infinity());
+    }();
     const bool aliased_plastic = out.plastic_strain[0] == in.plastic_strain[0] && out.plastic_strain[1] == in.plastic_strain[1] &&
                                  out.plastic_strain[2] == in.plastic_strain[2] && out.plastic_strain[3] == in.plastic_strain[3] &&
                                  out.plastic_strain[4] == in.plastic_strain[4] && out.plastic_strain[5] == in.plastic_strain[5] &&
@@ -155,139 +246,82 @@ void update_batch(const Material<Elastic, Inelastic, Integrator>& mat, std::size
     T* const dissipation_out = res.dissipation;
     bool* const plastic_out = res.plastic;
     T* const tangent_out = res.tangent;
-    auto elastic_copy = [&](std::size_t j, std::size_t count) { // out = in for what elastic points keep
-      for (int k = 0; k < 6; ++k) std::copy_n(in.plastic_strain[k] + j, count, out.plastic_strain[k] + j);
-      std::copy_n(in.equivalent_plastic_strain + j, count, out.equivalent_plastic_strain + j);
-    };
-    for (; i0 + std::size_t(W) <= n; i0 += std::size_t(W)) {
-      const std::size_t i = i0;
-      V sig[6], de[6];
-      for (int k = 0; k < 6; ++k) {
-        sig[k].copy_from(in.stress[k] + i, stdx::element_aligned);
-        de[k].copy_from(inc.strain[k] + i, stdx::element_aligned);
+    // what an elastic point writes besides its stress, for `count` points from j
+    auto elastic_rest = [&](std::size_t j, std::size_t count) {
+      if (!aliased_plastic) {
+        for (int k = 0; k < 6; ++k) std::copy_n(in.plastic_strain[k] + j, count, out.plastic_strain[k] + j);
+        std::copy_n(in.equivalent_plastic_strain + j, count, out.equivalent_plastic_strain + j);
       }
-      V dt;
-      if (inc.dt)
-        dt.copy_from(inc.dt + i, stdx::element_aligned);
-      else
-        dt = V(inc.dt_all);
-      // sigma_tr = sigma + (2G d eps + lambda tr(d eps) 1), the scalar operation order
-      const V tr = de[0] + de[1] + de[2];
+      std::fill_n(status_out + j, count, Status::ok);
+      if (work_out) std::fill_n(work_out + j, count, UpdateWork{});
+      if (dissipation_out) std::fill_n(dissipation_out + j, count, T(0));
+      if (plastic_out) std::fill_n(plastic_out + j, count, false);
+      if (tangent_out)
+        for (int rc = 0; rc < 36; ++rc) std::fill_n(tangent_out + std::size_t(rc) * n + j, count, D(rc / 6, rc % 6));
+    };
+    // one dt for all that the scalar update refuses: every point goes there
+    const bool dt_all_ok = inc.dt || (inc.dt_all - inc.dt_all == T(0) && (is_elastic_only || inc.dt_all >= T(0)));
+    for (; dt_all_ok && i0 + std::size_t(W) <= n; i0 += std::size_t(W)) {
+      const std::size_t i = i0;
       V trial[6];
-      for (int k = 0; k < 6; ++k) {
-        V inc_k = V(two_G) * de[k];
-        if (k < 3) inc_k += V(lame) * tr;
-        trial[k] = sig[k] + inc_k;
+      { // sigma_tr = sigma + (2G d eps + lambda tr(d eps) 1), the scalar operation order
+        V de[6];
+        for (int k = 0; k < 6; ++k) de[k].copy_from(inc.strain[k] + i, stdx::element_aligned);
+        const V tr = de[0] + de[1] + de[2];
+        for (int k = 0; k < 6; ++k) {
+          V sig;
+          sig.copy_from(in.stress[k] + i, stdx::element_aligned);
+          V inc_k = V(two_G) * de[k];
+          if (k < 3) inc_k += V(lame) * tr;
+          trial[k] = sig + inc_k;
+        }
       }
       // a finite sum of magnitudes: no NaN or Inf, and no overflow in Material's own output check
-      // (the sum of the new state in any order); dt only needs to be finite
-      V magnitude = dt - dt;
-      for (int k = 0; k < 6; ++k) magnitude += stdx::abs(trial[k]);
-      // the plastic strains too: even Material<Elastic>, which carries them unread, refuses them non-finite
+      // (the sum of the new state in any order); dt only needs to be finite. The plastic strains
+      // too: even Material<Elastic>, which carries them unread, refuses them non-finite.
+      V stress_magnitude = stdx::abs(trial[0]);
+      for (int k = 1; k < 6; ++k) stress_magnitude += stdx::abs(trial[k]);
+      V magnitude = stress_magnitude;
       for (int k = 0; k < 6; ++k) {
         V pe;
         pe.copy_from(in.plastic_strain[k] + i, stdx::element_aligned);
         magnitude += stdx::abs(pe);
       }
-      V eq;
-      eq.copy_from(in.equivalent_plastic_strain + i, stdx::element_aligned);
-      magnitude += stdx::abs(eq);
-      Mask elastic = magnitude - magnitude == V(T(0));
+      {
+        V eq;
+        eq.copy_from(in.equivalent_plastic_strain + i, stdx::element_aligned);
+        magnitude += stdx::abs(eq);
+      }
+      if (inc.dt) {
+        V dt;
+        dt.copy_from(inc.dt + i, stdx::element_aligned);
+        magnitude += dt - dt;
+        if constexpr (!is_elastic_only) stdx::where(dt < V(T(0)), magnitude) = V(std::numeric_limits<T>::quiet_NaN());
+      }
+      Mask elastic = magnitude - magnitude == V(T(0)); // trial stress finite: stress and increment finite
       if constexpr (!is_elastic_only) {
-        elastic = elastic && dt >= V(T(0));
-        // trial stress finite implies stress and increment finite, as the scalar guard asks
-        if (stdx::any_of(elastic)) {
-          // invariants of the trial deviator, scaled by its largest component
-          const V mean = (trial[0] + trial[1] + trial[2]) / V(T(3));
-          V s[6];
-          for (int k = 0; k < 6; ++k) s[k] = k < 3 ? trial[k] - mean : trial[k];
-          V scale = stdx::abs(s[0]);
-          for (int k = 1; k < 6; ++k) scale = stdx::max(scale, stdx::abs(s[k]));
-          const Mask has_dev = scale > V(0);
-          const V inv_scale = V(T(1)) / stdx::max(scale, V(std::numeric_limits<T>::min()));
-          for (int k = 0; k < 6; ++k) s[k] *= inv_scale;
-          const V a = s[0] - s[1], b = s[1] - s[2], c = s[2] - s[0];
-          const V j2 = (a * a + b * b + c * c) / V(T(6)) + (s[3] * s[3] + s[4] * s[4] + s[5] * s[5]) / V(T(2));
-          const V sq = stdx::sqrt(j2) * scale; // sqrt(J2) [Pa]
-          // F <= the largest circumscribed cone; tol covers either path's rounding of F
-          V absmax = stdx::abs(trial[0]);
-          for (int k = 1; k < 6; ++k) absmax = stdx::max(absmax, stdx::abs(trial[k]));
-          const V tol = V(T(1024) * std::numeric_limits<T>::epsilon()) * (absmax + V(planes.offset_max));
-          V bound = V(-std::numeric_limits<T>::infinity());
-          for (int p = 0; p < np; ++p)
-            bound = stdx::max(bound, V(planes.cone_mean[p]) * mean + V(planes.cone_radius[p]) * sq - V(planes.offset[p]));
-          Mask decided = !elastic || bound <= -tol;
-          if (!stdx::all_of(decided)) {
-            // the exact F from principal values: the closed form away from the Lode corners
-            const V j3 = s[0] * s[1] * s[2] + s[3] * s[4] * s[5] * V(inv_sqrt2<T>) -
-                         (s[0] * s[3] * s[3] + s[1] * s[4] * s[4] + s[2] * s[5] * s[5]) / V(T(2));
-            const V sqs = stdx::sqrt(stdx::max(j2, V(std::numeric_limits<T>::min())));
-            const V x = stdx::min(V(T(1.5) * std::sqrt(T(3))) * stdx::abs(j3) / (j2 * sqs), V(T(1)));
-            const V y = detail::isolated_root<V, T>(x);
-            const V mu = V(T(2) / std::sqrt(T(3))) * sqs * y;
-            const V sin2a = (V(T(1)) - y) * (V(T(1)) + y);
-            const V half_gap = sqs * stdx::sqrt(stdx::max(sin2a, V(T(0))));
-            const Mask iso_min = j3 <= V(T(0));
-            V p0 = V(T(0.5)) * mu + half_gap, p1 = V(T(0.5)) * mu - half_gap, p2 = -mu;
-            stdx::where(!iso_min, p0) = mu;
-            stdx::where(!iso_min, p1) = half_gap - V(T(0.5)) * mu;
-            stdx::where(!iso_min, p2) = -V(T(0.5)) * mu - half_gap;
-            p0 = p0 * scale + mean;
-            p1 = p1 * scale + mean;
-            p2 = p2 * scale + mean;
-            V F = V(-std::numeric_limits<T>::infinity());
-            for (int p = 0; p < np; ++p)
-              F = stdx::max(F, V(planes.normal[p][0]) * p0 + V(planes.normal[p][1]) * p1 + V(planes.normal[p][2]) * p2 -
-                                   V(planes.offset[p]));
-            const Mask closed_form = has_dev && sin2a >= V(detail::separated_pair<T>);
-            decided = decided || (closed_form && F <= -tol);
-            // lanes near a corner or on the hydrostatic axis are left to the scalar update, which
-            // decides with its own principal solve (one solve per point, not two)
-          }
-          // elastic: decided and not refused; gamma dt = 0 (eta = inf) is elastic in any case
-          Mask rate_elastic = elastic && !decided;
-          for (int l = 0; l < W; ++l)
-            if (rate_elastic[l] && mat.inelastic().eta(dt[l]) < std::numeric_limits<T>::infinity()) rate_elastic[l] = false;
-          elastic = (elastic && decided) || rate_elastic;
-        }
+        if (!rate_elastic && stdx::any_of(elastic)) elastic = elastic && detail::batch_elastic(planes, trial, stress_magnitude);
       }
       if (stdx::all_of(elastic)) {
         for (int k = 0; k < 6; ++k) trial[k].copy_to(out.stress[k] + i, stdx::element_aligned);
-        if (!aliased_plastic) elastic_copy(i, std::size_t(W));
-        for (int l = 0; l < W; ++l) status_out[i + std::size_t(l)] = Status::ok;
-        if (work_out) std::fill_n(work_out + i, W, UpdateWork{});
-        if (dissipation_out) std::fill_n(dissipation_out + i, W, T(0));
-        if (plastic_out) std::fill_n(plastic_out + i, W, false);
-        if (tangent_out)
-          for (int rc = 0; rc < 36; ++rc) std::fill_n(tangent_out + std::size_t(rc) * n + i, W, D(rc / 6, rc % 6));
-      } else {
-        // scalar lanes first (an in-place update must read them before the stores below)
-        UpdateResultWithTangent<T> scalar_results[W];
-        for (int l = 0; l < W; ++l)
-          if (!elastic[l]) scalar_update(i + std::size_t(l), scalar_results[l]);
-        for (int k = 0; k < 6; ++k) trial[k].copy_to(out.stress[k] + i, stdx::element_aligned);
-        for (int l = 0; l < W; ++l) {
-          const std::size_t j = i + std::size_t(l);
-          if (!elastic[l]) {
-            store(j, scalar_results[l]);
-            continue;
-          }
-          if (!aliased_plastic) elastic_copy(j, 1);
-          status_out[j] = Status::ok;
-          if (work_out) work_out[j] = UpdateWork{};
-          if (dissipation_out) dissipation_out[j] = T(0);
-          if (plastic_out) plastic_out[j] = false;
-          if (tangent_out)
-            for (int rc = 0; rc < 36; ++rc) tangent_out[std::size_t(rc) * n + j] = D(rc / 6, rc % 6);
+        elastic_rest(i, std::size_t(W));
+        continue;
+      }
+      // mixed: point by point, each lane read before it is written (in-place updates)
+      alignas(sizeof(V)) T trial_lanes[6][W];
+      for (int k = 0; k < 6; ++k) trial[k].copy_to(trial_lanes[k], stdx::vector_aligned);
+      for (int l = 0; l < W; ++l) {
+        const std::size_t j = i + std::size_t(l);
+        if (!elastic[l]) {
+          scalar_point(j);
+          continue;
         }
+        for (int k = 0; k < 6; ++k) out.stress[k][j] = trial_lanes[k][l];
+        elastic_rest(j, 1);
       }
     }
   }
-  for (std::size_t i = i0; i < n; ++i) { // the tail, and every point of a scalar-only material
-    UpdateResultWithTangent<T> r;
-    scalar_update(i, r);
-    store(i, r);
-  }
+  for (std::size_t i = i0; i < n; ++i) scalar_point(i); // the tail, and every point of a scalar-only material
 }
 
 } // namespace icefrac
