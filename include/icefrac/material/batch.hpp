@@ -99,6 +99,12 @@ template <class T> struct BatchPlanes<T, 0> {
   template <class Y> explicit BatchPlanes(const Y&) noexcept {}
 };
 
+/// Entry (r, c) of m to t[(6 r + c) n], the strided tangent layout of ResultArrays.
+template <class T> void store_tangent(T* t, std::size_t n, const Mat6<T>& m) noexcept {
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c < 6; ++c, t += n) *t = m(r, c);
+}
+
 /// The lanes whose trial stress is proven elastic, F(trial) <= -tol with tol = 1024 eps (sum |trial_k|
 /// + max |offset|), far above the rounding of either path's F, so that the scalar update would
 /// call them elastic too. First the circumscribed cone, from the unscaled J2: an overflow makes it
@@ -207,7 +213,7 @@ void update_batch(const Material<Elastic, Inelastic, Integrator>& mat, std::size
     if (res.tangent) {
       const auto r = mat.update_with_tangent(s, de, dt);
       store(r);
-      for (int rc = 0; rc < 36; ++rc) res.tangent[std::size_t(rc) * n + i] = r.tangent(rc / 6, rc % 6);
+      detail::store_tangent(res.tangent + i, n, r.tangent);
     } else {
       store(mat.update(s, de, dt)); // no tangent built or zeroed
     }
@@ -222,6 +228,8 @@ void update_batch(const Material<Elastic, Inelastic, Integrator>& mat, std::size
     const auto& el = mat.elastic();
     const T two_G = T(2) * el.shear(), lame = el.bulk() - T(2) * el.shear() / T(3); // as IsotropicElastic::stress_rate
     const Mat6<T> D = el.stiffness();
+    T D_rows[36]; // entry (r, c) at 6 r + c, the tangent layout
+    for (int rc = 0; rc < 36; ++rc) D_rows[rc] = D(rc / 6, rc % 6);
     constexpr int np = [] {
       if constexpr (is_elastic_only) return 0;
       else return Inelastic::yield_type::plane_count;
@@ -247,7 +255,8 @@ void update_batch(const Material<Elastic, Inelastic, Integrator>& mat, std::size
     bool* const plastic_out = res.plastic;
     T* const tangent_out = res.tangent;
     // what an elastic point writes besides its stress, for `count` points from j
-    auto elastic_rest = [&](std::size_t j, std::size_t count) {
+    auto elastic_rest = [&](std::size_t j, auto count_constant) {
+      constexpr std::size_t count = decltype(count_constant)::value; // W or 1: fixed-length copies
       if (!aliased_plastic) {
         for (int k = 0; k < 6; ++k) std::copy_n(in.plastic_strain[k] + j, count, out.plastic_strain[k] + j);
         std::copy_n(in.equivalent_plastic_strain + j, count, out.equivalent_plastic_strain + j);
@@ -256,8 +265,12 @@ void update_batch(const Material<Elastic, Inelastic, Integrator>& mat, std::size
       if (work_out) std::fill_n(work_out + j, count, UpdateWork{});
       if (dissipation_out) std::fill_n(dissipation_out + j, count, T(0));
       if (plastic_out) std::fill_n(plastic_out + j, count, false);
-      if (tangent_out)
-        for (int rc = 0; rc < 36; ++rc) std::fill_n(tangent_out + std::size_t(rc) * n + j, count, D(rc / 6, rc % 6));
+      if (tangent_out) {
+        if constexpr (count == 1)
+          detail::store_tangent(tangent_out + j, n, D);
+        else
+          for (int rc = 0; rc < 36; ++rc) V(D_rows[rc]).copy_to(tangent_out + std::size_t(rc) * n + j, stdx::element_aligned);
+      }
     };
     // one dt for all that the scalar update refuses: every point goes there
     const bool dt_all_ok = inc.dt || (inc.dt_all - inc.dt_all == T(0) && (is_elastic_only || inc.dt_all >= T(0)));
@@ -304,7 +317,7 @@ void update_batch(const Material<Elastic, Inelastic, Integrator>& mat, std::size
       }
       if (stdx::all_of(elastic)) {
         for (int k = 0; k < 6; ++k) trial[k].copy_to(out.stress[k] + i, stdx::element_aligned);
-        elastic_rest(i, std::size_t(W));
+        elastic_rest(i, std::integral_constant<std::size_t, std::size_t(W)>{});
         continue;
       }
       // mixed: point by point, each lane read before it is written (in-place updates)
@@ -317,7 +330,7 @@ void update_batch(const Material<Elastic, Inelastic, Integrator>& mat, std::size
           continue;
         }
         for (int k = 0; k < 6; ++k) out.stress[k][j] = trial_lanes[k][l];
-        elastic_rest(j, 1);
+        elastic_rest(j, std::integral_constant<std::size_t, 1>{});
       }
     }
   }
