@@ -22,6 +22,8 @@
 #include <experimental/simd>
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -66,36 +68,55 @@ template <class Elastic, class Inelastic, class Integrator> constexpr bool batch
   else return !Inelastic::yield_type::has_smooth_part;
 }
 
-/// The planes of a principal surface with their cones about the hydrostatic axis. With p the
-/// sorted principal values, n . p = mean(n) I1 + dev n . dev p and |dev p| = sqrt(2 J2), so
-/// F <= max_i (mean(n_i) I1 + |dev n_i| sqrt(2 J2) - offset_i) (the circumscribed cone); and for
-/// a plane whose normal is itself sorted (n_1 >= n_2 >= n_3, dev n inside the sextant of p),
-/// the angle between dev n and dev p is below 60 degrees, so dev n . dev p is at least its value
-/// at the nearer sextant edge, the triaxial compression (1, 1, -2) or extension (2, -1, -1)
-/// direction: F >= mean(n) I1 + min(n . e_TC, n . e_TE) sqrt(2 J2) - offset (the inscribed
-/// cone). The lower bound only sends lanes that are plastic anyway to the scalar update early.
-template <class T, int N> struct BatchPlanes {
-  Vec3<T> normal[N];
-  T offset[N], cone_mean[N], cone_radius[N], inscribed_radius[N];
-  bool sorted[N];
+/// The planes of a principal surface with their cones about the hydrostatic axis, as SIMD
+/// constants. With p the sorted principal values, n . p = mean(n) I1 + dev n . dev p and
+/// |dev p| = sqrt(2 J2), so F <= max_i (mean(n_i) I1 + |dev n_i| sqrt(2 J2) - offset_i) (the
+/// circumscribed cone); and for a plane whose normal is itself sorted (n_1 >= n_2 >= n_3, dev n
+/// inside the sextant of p) the angle between dev n and dev p is below 60 degrees, so dev n .
+/// dev p is at least its value at the nearer sextant edge, the triaxial compression (1, 1, -2)
+/// or extension (2, -1, -1) direction: F >= mean(n) I1 + min(n . e_TC, n . e_TE) sqrt(2 J2) -
+/// offset (the inscribed cone). Planes that differ by a permutation share a cone: the lists
+/// keep each cone once (Mohr-Coulomb with the cap: 2 of 6).
+template <class V, int N> struct BatchPlanes {
+  using T = typename V::value_type;
+  struct Cone {
+    V mean, radius, offset; // bound = mean * I1/3 + radius * sqrt(J2) - offset
+  };
+  Cone outer[N], inner[N];
+  int outer_count = 0, inner_count = 0;
+  V normal[N][3], offset[N];
   T offset_max = 0;
   template <class Y> explicit BatchPlanes(const Y& y) noexcept {
     const Vec3<T> e_tc = Vec3<T>(1, 1, -2) / std::sqrt(T(6)), e_te = Vec3<T>(2, -1, -1) / std::sqrt(T(6));
+    T outer_seen[N][3], inner_seen[N][3];
+    auto add = [](Cone* list, T (*seen)[3], int& count, T m, T r, T o) {
+      for (int c = 0; c < count; ++c)
+        if (seen[c][0] == m && seen[c][1] == r && seen[c][2] == o) return;
+      seen[count][0] = m;
+      seen[count][1] = r;
+      seen[count][2] = o;
+      list[count++] = Cone{V(m), V(r), V(o)};
+    };
     for (int i = 0; i < N; ++i) {
       const auto pl = yield_traits<Y>::plane(y, i);
-      normal[i] = pl.normal;
-      offset[i] = pl.offset;
-      cone_mean[i] = pl.normal.sum();
-      cone_radius[i] = (pl.normal - Vec3<T>::Constant(pl.normal.mean())).norm() * sqrt2<T>;
-      sorted[i] = pl.normal[0] >= pl.normal[1] && pl.normal[1] >= pl.normal[2];
-      inscribed_radius[i] = std::min(pl.normal.dot(e_tc), pl.normal.dot(e_te)) * sqrt2<T>;
+      for (int k = 0; k < 3; ++k) normal[i][k] = V(pl.normal[k]);
+      offset[i] = V(pl.offset);
       offset_max = std::max(offset_max, std::abs(pl.offset));
+      const T m = pl.normal.sum();
+      add(outer, outer_seen, outer_count, m, (pl.normal - Vec3<T>::Constant(pl.normal.mean())).norm() * sqrt2<T>, pl.offset);
+      if (pl.normal[0] >= pl.normal[1] && pl.normal[1] >= pl.normal[2])
+        add(inner, inner_seen, inner_count, m, std::min(pl.normal.dot(e_tc), pl.normal.dot(e_te)) * sqrt2<T>, pl.offset);
     }
+  }
+  /// max over the cones of a list at mean stress I1/3 and sqrt(J2)
+  static V max_cone(const Cone* list, int count, const V& mean, const V& sq) noexcept {
+    V b = V(-std::numeric_limits<T>::infinity());
+    for (int c = 0; c < count; ++c) b = stdx::max(b, list[c].mean * mean + list[c].radius * sq - list[c].offset);
+    return b;
   }
 };
 
-template <class T> struct BatchPlanes<T, 0> {
-  T offset_max = 0;
+template <class V> struct BatchPlanes<V, 0> {
   template <class Y> explicit BatchPlanes(const Y&) noexcept {}
 };
 
@@ -114,9 +135,11 @@ template <class T> void store_tangent(T* t, std::size_t n, const Mat6<T>& m) noe
 /// from the principal values of the trigonometric closed form (core/invariants.hpp) of the
 /// deviator scaled by its largest component; near a Lode corner, where the closed form
 /// deflates, they are left to the scalar update, which decides with its own principal solve.
-template <class V, class T, int N> typename V::mask_type batch_elastic(const BatchPlanes<T, N>& planes, const V (&trial)[6],
-                                                                        const V& stress_magnitude) noexcept {
+template <class V, int N> typename V::mask_type batch_elastic(const BatchPlanes<V, N>& planes, const V (&trial)[6],
+                                                               const V& stress_magnitude) noexcept {
+  using T = typename V::value_type;
   using Mask = typename V::mask_type;
+  using P = BatchPlanes<V, N>;
   // below max/16 the sums and differences of components stay finite (squares may overflow to +inf)
   const Mask in_range = stress_magnitude <= V(std::numeric_limits<T>::max() / T(16));
   const V mean = (trial[0] + trial[1] + trial[2]) * V(T(1) / T(3));
@@ -127,14 +150,14 @@ template <class V, class T, int N> typename V::mask_type batch_elastic(const Bat
   const V tol = V(T(1024) * std::numeric_limits<T>::epsilon()) * (stress_magnitude + V(planes.offset_max));
   const Mask resolved = in_range && j2 >= V(std::numeric_limits<T>::min() / std::numeric_limits<T>::epsilon()) &&
                         j2 <= V(std::numeric_limits<T>::max());
-  V bound = V(-std::numeric_limits<T>::infinity());
-  for (int p = 0; p < N; ++p) bound = stdx::max(bound, V(planes.cone_mean[p]) * mean + V(planes.cone_radius[p]) * sq - V(planes.offset[p]));
-  Mask elastic = resolved && bound <= -tol;
+  V bound = P::max_cone(planes.outer, planes.outer_count, mean, sq);
+  const Mask elastic = resolved && bound <= -tol;
   if (stdx::all_of(elastic)) return elastic;
-  V lower = V(-std::numeric_limits<T>::infinity());
-  for (int p = 0; p < N; ++p)
-    if (planes.sorted[p]) lower = stdx::max(lower, V(planes.cone_mean[p]) * mean + V(planes.inscribed_radius[p]) * sq - V(planes.offset[p]));
-  const Mask near = in_range && !elastic && !(resolved && lower > V(T(0)));
+  // between the cones: the closed form below costs about what the scalar update of one near
+  // point does, so it runs only for lanes likely elastic, the mid-point of the cones <= 0
+  // (routing only: a lane left to the scalar update gets the same result)
+  const V lower = P::max_cone(planes.inner, planes.inner_count, mean, sq);
+  const Mask near = in_range && !elastic && !(resolved && (lower + bound) > V(T(0)));
   if (stdx::none_of(near)) return elastic;
   // the exact F from principal values: invariants of the deviator scaled by its largest component
   V s[6] = {d0, d1, d2, trial[3], trial[4], trial[5]};
@@ -146,10 +169,7 @@ template <class V, class T, int N> typename V::mask_type batch_elastic(const Bat
   const V sa = s[0] - s[1], sb = s[1] - s[2], sc = s[2] - s[0];
   const V j2s = (sa * sa + sb * sb + sc * sc) / V(T(6)) + (s[3] * s[3] + s[4] * s[4] + s[5] * s[5]) / V(T(2));
   // the cone again, from the scaled J2 (tiny and hydrostatic lanes)
-  bound = V(-std::numeric_limits<T>::infinity());
-  const V sq_scaled = stdx::sqrt(j2s) * scale;
-  for (int p = 0; p < N; ++p)
-    bound = stdx::max(bound, V(planes.cone_mean[p]) * mean + V(planes.cone_radius[p]) * sq_scaled - V(planes.offset[p]));
+  bound = P::max_cone(planes.outer, planes.outer_count, mean, stdx::sqrt(j2s) * scale);
   Mask decided = near && bound <= -tol;
   const V j3 = s[0] * s[1] * s[2] + s[3] * s[4] * s[5] * V(inv_sqrt2<T>) - (s[0] * s[3] * s[3] + s[1] * s[4] * s[4] + s[2] * s[5] * s[5]) / V(T(2));
   const V sqs = stdx::sqrt(stdx::max(j2s, V(std::numeric_limits<T>::min())));
@@ -168,7 +188,7 @@ template <class V, class T, int N> typename V::mask_type batch_elastic(const Bat
   p2 = p2 * scale + mean;
   V F = V(-std::numeric_limits<T>::infinity());
   for (int p = 0; p < N; ++p)
-    F = stdx::max(F, V(planes.normal[p][0]) * p0 + V(planes.normal[p][1]) * p1 + V(planes.normal[p][2]) * p2 - V(planes.offset[p]));
+    F = stdx::max(F, planes.normal[p][0] * p0 + planes.normal[p][1] * p1 + planes.normal[p][2] * p2 - planes.offset[p]);
   const Mask closed_form = has_dev && sin2a >= V(separated_pair<T>);
   decided = decided || (near && closed_form && F <= -tol);
   return elastic || decided;
@@ -235,8 +255,8 @@ void update_batch(const Material<Elastic, Inelastic, Integrator>& mat, std::size
       else return Inelastic::yield_type::plane_count;
     }();
     const auto planes = [&] {
-      if constexpr (is_elastic_only) return detail::BatchPlanes<T, 0>(0);
-      else return detail::BatchPlanes<T, np>(mat.inelastic().yield());
+      if constexpr (is_elastic_only) return detail::BatchPlanes<V, 0>(0);
+      else return detail::BatchPlanes<V, np>(mat.inelastic().yield());
     }();
     // one dt for all: gamma dt = 0 (eta = inf) makes every finite point elastic, as in the scalar
     // update; per-point dt: such points go to the scalar update, which says so itself
@@ -254,84 +274,80 @@ void update_batch(const Material<Elastic, Inelastic, Integrator>& mat, std::size
     T* const dissipation_out = res.dissipation;
     bool* const plastic_out = res.plastic;
     T* const tangent_out = res.tangent;
-    // what an elastic point writes besides its stress, for `count` points from j
-    auto elastic_rest = [&](std::size_t j, auto count_constant) {
-      constexpr std::size_t count = decltype(count_constant)::value; // W or 1: fixed-length copies
-      if (!aliased_plastic) {
-        for (int k = 0; k < 6; ++k) std::copy_n(in.plastic_strain[k] + j, count, out.plastic_strain[k] + j);
-        std::copy_n(in.equivalent_plastic_strain + j, count, out.equivalent_plastic_strain + j);
-      }
-      std::fill_n(status_out + j, count, Status::ok);
-      if (work_out) std::fill_n(work_out + j, count, UpdateWork{});
-      if (dissipation_out) std::fill_n(dissipation_out + j, count, T(0));
-      if (plastic_out) std::fill_n(plastic_out + j, count, false);
-      if (tangent_out) {
-        if constexpr (count == 1)
-          detail::store_tangent(tangent_out + j, n, D);
-        else
-          for (int rc = 0; rc < 36; ++rc) V(D_rows[rc]).copy_to(tangent_out + std::size_t(rc) * n + j, stdx::element_aligned);
-      }
-    };
+    const bool aliased_stress = out.stress[0] == in.stress[0] || out.stress[1] == in.stress[1] || out.stress[2] == in.stress[2] ||
+                                out.stress[3] == in.stress[3] || out.stress[4] == in.stress[4] || out.stress[5] == in.stress[5];
     // one dt for all that the scalar update refuses: every point goes there
     const bool dt_all_ok = inc.dt || (inc.dt_all - inc.dt_all == T(0) && (is_elastic_only || inc.dt_all >= T(0)));
-    for (; dt_all_ok && i0 + std::size_t(W) <= n; i0 += std::size_t(W)) {
-      const std::size_t i = i0;
-      V trial[6];
-      { // sigma_tr = sigma + (2G d eps + lambda tr(d eps) 1), the scalar operation order
-        V de[6];
-        for (int k = 0; k < 6; ++k) de[k].copy_from(inc.strain[k] + i, stdx::element_aligned);
-        const V tr = de[0] + de[1] + de[2];
+    // Blocks of 64 points in two passes: the SIMD pass writes every lane as elastic (the stress
+    // of a lane only where it is elastic when the stress is updated in place: a scalar lane still
+    // has to read it) and marks the others, then the scalar pass overwrites the marked points.
+    constexpr std::size_t block = 64;
+    const std::size_t n_vector = dt_all_ok ? n - n % std::size_t(W) : 0;
+    for (; i0 < n_vector;) {
+      const std::size_t b0 = i0, b1 = std::min(b0 + block, n_vector);
+      std::uint64_t scalar_points = 0; // bit i - b0
+      for (; i0 < b1; i0 += std::size_t(W)) {
+        const std::size_t i = i0;
+        V trial[6];
+        { // sigma_tr = sigma + (2G d eps + lambda tr(d eps) 1), the scalar operation order
+          V de[6];
+          for (int k = 0; k < 6; ++k) de[k].copy_from(inc.strain[k] + i, stdx::element_aligned);
+          const V tr = de[0] + de[1] + de[2];
+          for (int k = 0; k < 6; ++k) {
+            V sig;
+            sig.copy_from(in.stress[k] + i, stdx::element_aligned);
+            V inc_k = V(two_G) * de[k];
+            if (k < 3) inc_k += V(lame) * tr;
+            trial[k] = sig + inc_k;
+          }
+        }
+        // a finite sum of magnitudes: no NaN or Inf, and no overflow in Material's own output check
+        // (the sum of the new state in any order); dt only needs to be finite. The plastic strains
+        // too: even Material<Elastic>, which carries them unread, refuses them non-finite.
+        V stress_magnitude = stdx::abs(trial[0]);
+        for (int k = 1; k < 6; ++k) stress_magnitude += stdx::abs(trial[k]);
+        V magnitude = stress_magnitude;
         for (int k = 0; k < 6; ++k) {
-          V sig;
-          sig.copy_from(in.stress[k] + i, stdx::element_aligned);
-          V inc_k = V(two_G) * de[k];
-          if (k < 3) inc_k += V(lame) * tr;
-          trial[k] = sig + inc_k;
+          V pe;
+          pe.copy_from(in.plastic_strain[k] + i, stdx::element_aligned);
+          magnitude += stdx::abs(pe);
+          if (!aliased_plastic) pe.copy_to(out.plastic_strain[k] + i, stdx::element_aligned);
         }
-      }
-      // a finite sum of magnitudes: no NaN or Inf, and no overflow in Material's own output check
-      // (the sum of the new state in any order); dt only needs to be finite. The plastic strains
-      // too: even Material<Elastic>, which carries them unread, refuses them non-finite.
-      V stress_magnitude = stdx::abs(trial[0]);
-      for (int k = 1; k < 6; ++k) stress_magnitude += stdx::abs(trial[k]);
-      V magnitude = stress_magnitude;
-      for (int k = 0; k < 6; ++k) {
-        V pe;
-        pe.copy_from(in.plastic_strain[k] + i, stdx::element_aligned);
-        magnitude += stdx::abs(pe);
-      }
-      {
-        V eq;
-        eq.copy_from(in.equivalent_plastic_strain + i, stdx::element_aligned);
-        magnitude += stdx::abs(eq);
-      }
-      if (inc.dt) {
-        V dt;
-        dt.copy_from(inc.dt + i, stdx::element_aligned);
-        magnitude += dt - dt;
-        if constexpr (!is_elastic_only) stdx::where(dt < V(T(0)), magnitude) = V(std::numeric_limits<T>::quiet_NaN());
-      }
-      Mask elastic = magnitude - magnitude == V(T(0)); // trial stress finite: stress and increment finite
-      if constexpr (!is_elastic_only) {
-        if (!rate_elastic && stdx::any_of(elastic)) elastic = elastic && detail::batch_elastic(planes, trial, stress_magnitude);
-      }
-      if (stdx::all_of(elastic)) {
-        for (int k = 0; k < 6; ++k) trial[k].copy_to(out.stress[k] + i, stdx::element_aligned);
-        elastic_rest(i, std::integral_constant<std::size_t, std::size_t(W)>{});
-        continue;
-      }
-      // mixed: point by point, each lane read before it is written (in-place updates)
-      alignas(sizeof(V)) T trial_lanes[6][W];
-      for (int k = 0; k < 6; ++k) trial[k].copy_to(trial_lanes[k], stdx::vector_aligned);
-      for (int l = 0; l < W; ++l) {
-        const std::size_t j = i + std::size_t(l);
-        if (!elastic[l]) {
-          scalar_point(j);
-          continue;
+        {
+          V eq;
+          eq.copy_from(in.equivalent_plastic_strain + i, stdx::element_aligned);
+          magnitude += stdx::abs(eq);
+          if (!aliased_plastic) eq.copy_to(out.equivalent_plastic_strain + i, stdx::element_aligned);
         }
-        for (int k = 0; k < 6; ++k) out.stress[k][j] = trial_lanes[k][l];
-        elastic_rest(j, std::integral_constant<std::size_t, 1>{});
+        if (inc.dt) {
+          V dt;
+          dt.copy_from(inc.dt + i, stdx::element_aligned);
+          magnitude += dt - dt;
+          if constexpr (!is_elastic_only) stdx::where(dt < V(T(0)), magnitude) = V(std::numeric_limits<T>::quiet_NaN());
+        }
+        Mask elastic = magnitude - magnitude == V(T(0)); // trial stress finite: stress and increment finite
+        if constexpr (!is_elastic_only) {
+          if (!rate_elastic && stdx::any_of(elastic)) elastic = elastic && detail::batch_elastic(planes, trial, stress_magnitude);
+        }
+        const bool all_elastic = stdx::all_of(elastic);
+        if (all_elastic || !aliased_stress) {
+          for (int k = 0; k < 6; ++k) trial[k].copy_to(out.stress[k] + i, stdx::element_aligned);
+        } else {
+          for (int l = 0; l < W; ++l)
+            if (elastic[l])
+              for (int k = 0; k < 6; ++k) out.stress[k][i + std::size_t(l)] = trial[k][l];
+        }
+        std::fill_n(status_out + i, W, Status::ok);
+        if (work_out) std::fill_n(work_out + i, W, UpdateWork{});
+        if (dissipation_out) std::fill_n(dissipation_out + i, W, T(0));
+        if (plastic_out) std::fill_n(plastic_out + i, W, false);
+        if (tangent_out)
+          for (int rc = 0; rc < 36; ++rc) V(D_rows[rc]).copy_to(tangent_out + std::size_t(rc) * n + i, stdx::element_aligned);
+        if (!all_elastic)
+          for (int l = 0; l < W; ++l)
+            if (!elastic[l]) scalar_points |= std::uint64_t(1) << (i - b0 + std::size_t(l));
       }
+      for (; scalar_points; scalar_points &= scalar_points - 1) scalar_point(b0 + std::size_t(std::countr_zero(scalar_points)));
     }
   }
   for (std::size_t i = i0; i < n; ++i) scalar_point(i); // the tail, and every point of a scalar-only material
