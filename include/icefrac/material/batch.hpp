@@ -51,7 +51,11 @@ template <class T> struct ResultArrays {
   UpdateWork* work = nullptr;
   T* dissipation = nullptr; ///< [J/m^3]
   bool* plastic = nullptr;
-  T* tangent = nullptr; ///< 36 n values, entry (r, c) of point i at tangent[(6 r + c) n + i] [Pa]
+  T* tangent = nullptr; ///< entry (r, c) of point i at tangent[(6 r + c) stride + i] [Pa]
+  /// stride of the tangent's entries [values], >= n; 0: n. Where n sizeof(T) is a multiple of
+  /// 4 KiB a stride of n puts the 36 entries of one point into one L1 cache set (so do component
+  /// arrays of the state laid out back to back): pad by a cache line, 64 / sizeof(T) values.
+  std::size_t tangent_stride = 0;
 };
 
 namespace detail {
@@ -109,7 +113,7 @@ template <class V, int N> struct BatchPlanes {
     }
   }
   /// max over the cones of a list at mean stress I1/3 and sqrt(J2)
-  static V max_cone(const Cone* list, int count, const V& mean, const V& sq) noexcept {
+  [[gnu::always_inline]] static V max_cone(const Cone* list, int count, const V& mean, const V& sq) noexcept {
     V b = V(-std::numeric_limits<T>::infinity());
     for (int c = 0; c < count; ++c) b = stdx::max(b, list[c].mean * mean + list[c].radius * sq - list[c].offset);
     return b;
@@ -120,10 +124,52 @@ template <class V> struct BatchPlanes<V, 0> {
   template <class Y> explicit BatchPlanes(const Y&) noexcept {}
 };
 
-/// Entry (r, c) of m to t[(6 r + c) n], the strided tangent layout of ResultArrays.
+/// Entry (r, c) of m to t[(6 r + c) n], the strided tangent layout of ResultArrays (n its stride).
 template <class T> void store_tangent(T* t, std::size_t n, const Mat6<T>& m) noexcept {
   for (int r = 0; r < 6; ++r)
     for (int c = 0; c < 6; ++c, t += n) *t = m(r, c);
+}
+
+/// batch_elastic's lanes near the surface: F <= -tol from the closed-form principal values.
+template <class V, int N>
+[[gnu::noinline]] typename V::mask_type near_elastic(const BatchPlanes<V, N>& planes, const V (&trial)[6], const V& mean, const V& tol,
+                                                     const typename V::mask_type& near) noexcept {
+  using T = typename V::value_type;
+  using Mask = typename V::mask_type;
+  using P = BatchPlanes<V, N>;
+  V s[6] = {trial[0] - mean, trial[1] - mean, trial[2] - mean, trial[3], trial[4], trial[5]};
+  // invariants of the deviator scaled by its largest component
+  V scale = stdx::abs(s[0]);
+  for (int k = 1; k < 6; ++k) scale = stdx::max(scale, stdx::abs(s[k]));
+  const Mask has_dev = scale > V(0);
+  const V inv_scale = V(T(1)) / stdx::max(scale, V(std::numeric_limits<T>::min()));
+  for (int k = 0; k < 6; ++k) s[k] *= inv_scale;
+  const V sa = s[0] - s[1], sb = s[1] - s[2], sc = s[2] - s[0];
+  const V j2s = (sa * sa + sb * sb + sc * sc) / V(T(6)) + (s[3] * s[3] + s[4] * s[4] + s[5] * s[5]) / V(T(2));
+  // the cone again, from the scaled J2 (tiny and hydrostatic lanes)
+  const V bound = P::max_cone(planes.outer, planes.outer_count, mean, stdx::sqrt(j2s) * scale);
+  Mask decided = near && bound <= -tol;
+  const V j3 = s[0] * s[1] * s[2] + s[3] * s[4] * s[5] * V(inv_sqrt2<T>) - (s[0] * s[3] * s[3] + s[1] * s[4] * s[4] + s[2] * s[5] * s[5]) / V(T(2));
+  const V sqs = stdx::sqrt(stdx::max(j2s, V(std::numeric_limits<T>::min())));
+  const V x = stdx::min(V(T(1.5) * std::sqrt(T(3))) * stdx::abs(j3) / (j2s * sqs), V(T(1)));
+  const V y = isolated_root<V, T>(x);
+  const V mu = V(T(2) / std::sqrt(T(3))) * sqs * y;
+  const V sin2a = (V(T(1)) - y) * (V(T(1)) + y);
+  const V half_gap = sqs * stdx::sqrt(stdx::max(sin2a, V(T(0))));
+  const Mask iso_min = j3 <= V(T(0));
+  V p0 = V(T(0.5)) * mu + half_gap, p1 = V(T(0.5)) * mu - half_gap, p2 = -mu;
+  stdx::where(!iso_min, p0) = mu;
+  stdx::where(!iso_min, p1) = half_gap - V(T(0.5)) * mu;
+  stdx::where(!iso_min, p2) = -V(T(0.5)) * mu - half_gap;
+  p0 = p0 * scale + mean;
+  p1 = p1 * scale + mean;
+  p2 = p2 * scale + mean;
+  V F = V(-std::numeric_limits<T>::infinity());
+  for (int p = 0; p < N; ++p)
+    F = stdx::max(F, planes.normal[p][0] * p0 + planes.normal[p][1] * p1 + planes.normal[p][2] * p2 - planes.offset[p]);
+  const Mask closed_form = has_dev && sin2a >= V(separated_pair<T>);
+  decided = decided || (near && closed_form && F <= -tol);
+  return decided;
 }
 
 /// The lanes whose trial stress is proven elastic, F(trial) <= -tol with tol = 1024 eps (sum |trial_k|
@@ -135,8 +181,9 @@ template <class T> void store_tangent(T* t, std::size_t n, const Mat6<T>& m) noe
 /// from the principal values of the trigonometric closed form (core/invariants.hpp) of the
 /// deviator scaled by its largest component; near a Lode corner, where the closed form
 /// deflates, they are left to the scalar update, which decides with its own principal solve.
-template <class V, int N> typename V::mask_type batch_elastic(const BatchPlanes<V, N>& planes, const V (&trial)[6],
-                                                               const V& stress_magnitude) noexcept {
+template <class V, int N>
+[[gnu::always_inline]] inline typename V::mask_type batch_elastic(const BatchPlanes<V, N>& planes, const V (&trial)[6],
+                                                                  const V& stress_magnitude) noexcept {
   using T = typename V::value_type;
   using Mask = typename V::mask_type;
   using P = BatchPlanes<V, N>;
@@ -159,39 +206,7 @@ template <class V, int N> typename V::mask_type batch_elastic(const BatchPlanes<
   const V lower = P::max_cone(planes.inner, planes.inner_count, mean, sq);
   const Mask near = in_range && !elastic && !(resolved && (lower + bound) > V(T(0)));
   if (stdx::none_of(near)) return elastic;
-  // the exact F from principal values: invariants of the deviator scaled by its largest component
-  V s[6] = {d0, d1, d2, trial[3], trial[4], trial[5]};
-  V scale = stdx::abs(s[0]);
-  for (int k = 1; k < 6; ++k) scale = stdx::max(scale, stdx::abs(s[k]));
-  const Mask has_dev = scale > V(0);
-  const V inv_scale = V(T(1)) / stdx::max(scale, V(std::numeric_limits<T>::min()));
-  for (int k = 0; k < 6; ++k) s[k] *= inv_scale;
-  const V sa = s[0] - s[1], sb = s[1] - s[2], sc = s[2] - s[0];
-  const V j2s = (sa * sa + sb * sb + sc * sc) / V(T(6)) + (s[3] * s[3] + s[4] * s[4] + s[5] * s[5]) / V(T(2));
-  // the cone again, from the scaled J2 (tiny and hydrostatic lanes)
-  bound = P::max_cone(planes.outer, planes.outer_count, mean, stdx::sqrt(j2s) * scale);
-  Mask decided = near && bound <= -tol;
-  const V j3 = s[0] * s[1] * s[2] + s[3] * s[4] * s[5] * V(inv_sqrt2<T>) - (s[0] * s[3] * s[3] + s[1] * s[4] * s[4] + s[2] * s[5] * s[5]) / V(T(2));
-  const V sqs = stdx::sqrt(stdx::max(j2s, V(std::numeric_limits<T>::min())));
-  const V x = stdx::min(V(T(1.5) * std::sqrt(T(3))) * stdx::abs(j3) / (j2s * sqs), V(T(1)));
-  const V y = isolated_root<V, T>(x);
-  const V mu = V(T(2) / std::sqrt(T(3))) * sqs * y;
-  const V sin2a = (V(T(1)) - y) * (V(T(1)) + y);
-  const V half_gap = sqs * stdx::sqrt(stdx::max(sin2a, V(T(0))));
-  const Mask iso_min = j3 <= V(T(0));
-  V p0 = V(T(0.5)) * mu + half_gap, p1 = V(T(0.5)) * mu - half_gap, p2 = -mu;
-  stdx::where(!iso_min, p0) = mu;
-  stdx::where(!iso_min, p1) = half_gap - V(T(0.5)) * mu;
-  stdx::where(!iso_min, p2) = -V(T(0.5)) * mu - half_gap;
-  p0 = p0 * scale + mean;
-  p1 = p1 * scale + mean;
-  p2 = p2 * scale + mean;
-  V F = V(-std::numeric_limits<T>::infinity());
-  for (int p = 0; p < N; ++p)
-    F = stdx::max(F, planes.normal[p][0] * p0 + planes.normal[p][1] * p1 + planes.normal[p][2] * p2 - planes.offset[p]);
-  const Mask closed_form = has_dev && sin2a >= V(separated_pair<T>);
-  decided = decided || (near && closed_form && F <= -tol);
-  return elastic || decided;
+  return elastic || near_elastic(planes, trial, mean, tol, near);
 }
 
 } // namespace detail
@@ -208,6 +223,7 @@ void update_batch(const Material<Elastic, Inelastic, Integrator>& mat, std::size
   using M = Material<Elastic, Inelastic, Integrator>;
   constexpr bool is_elastic_only = std::is_void_v<Inelastic>;
 
+  const std::size_t tangent_stride = res.tangent_stride ? res.tangent_stride : n;
   // one point through the scalar update, read and written in place of its arrays
   auto scalar_point = [&](std::size_t i) {
     typename M::State s;
@@ -233,7 +249,7 @@ void update_batch(const Material<Elastic, Inelastic, Integrator>& mat, std::size
     if (res.tangent) {
       const auto r = mat.update_with_tangent(s, de, dt);
       store(r);
-      detail::store_tangent(res.tangent + i, n, r.tangent);
+      detail::store_tangent(res.tangent + i, tangent_stride, r.tangent);
     } else {
       store(mat.update(s, de, dt)); // no tangent built or zeroed
     }
@@ -342,7 +358,7 @@ void update_batch(const Material<Elastic, Inelastic, Integrator>& mat, std::size
         if (dissipation_out) std::fill_n(dissipation_out + i, W, T(0));
         if (plastic_out) std::fill_n(plastic_out + i, W, false);
         if (tangent_out)
-          for (int rc = 0; rc < 36; ++rc) V(D_rows[rc]).copy_to(tangent_out + std::size_t(rc) * n + i, stdx::element_aligned);
+          for (int rc = 0; rc < 36; ++rc) V(D_rows[rc]).copy_to(tangent_out + std::size_t(rc) * tangent_stride + i, stdx::element_aligned);
         if (!all_elastic)
           for (int l = 0; l < W; ++l)
             if (!elastic[l]) scalar_points |= std::uint64_t(1) << (i - b0 + std::size_t(l));
