@@ -20,18 +20,21 @@ using namespace icefrac;
 namespace {
 template <class T> auto batch_sharp() { return WithTensionCutoff(MohrCoulomb<T>(T(0.5e6), deg(T(30))), T(0.6e6)); }
 
-/// A batch of n points as arrays, cycling through the benchmarks' batch of 1024.
+/// A batch of n points as arrays, cycling through the benchmarks' batch of 1024; component k of
+/// point i at k m + i, m = n plus a cache line (with m = n, a multiple of 512 or 1024, the
+/// components of a point would all fall into one L1 cache set: bench/batch_profile.cpp "unpadded").
 template <class T> struct SoABatch {
-  std::size_t n;
+  std::size_t n, m;
   std::vector<T> stress, plastic, eq, de, out_stress;
   std::vector<Status> status;
   std::vector<T> tangent;
   SoABatch(const bench::McBatch<T>& b, std::size_t n_, bool with_tangent)
-      : n(n_), stress(6 * n), plastic(6 * n), eq(n), de(6 * n), out_stress(6 * n), status(n), tangent(with_tangent ? 36 * n : 0) {
+      : n(n_), m(n + 64 / sizeof(T)), stress(6 * m), plastic(6 * m), eq(n), de(6 * m), out_stress(6 * m), status(n),
+        tangent(with_tangent ? 36 * m : 0) {
     for (std::size_t i = 0; i < n; ++i)
       for (int k = 0; k < 6; ++k) {
-        stress[std::size_t(k) * n + i] = b.stress[i % b.stress.size()][k];
-        de[std::size_t(k) * n + i] = b.increment[i % b.stress.size()][k];
+        stress[std::size_t(k) * m + i] = b.stress[i % b.stress.size()][k];
+        de[std::size_t(k) * m + i] = b.increment[i % b.stress.size()][k];
       }
   }
   /// in: the batch; out: fresh stresses, the plastic strain updated in place (only plastic
@@ -40,14 +43,14 @@ template <class T> struct SoABatch {
     StateArrays<T> in, out;
     IncrementArrays<T> inc;
     for (int k = 0; k < 6; ++k) {
-      in.stress[k] = stress.data() + std::size_t(k) * n;
-      in.plastic_strain[k] = out.plastic_strain[k] = plastic.data() + std::size_t(k) * n;
-      out.stress[k] = out_stress.data() + std::size_t(k) * n;
-      inc.strain[k] = de.data() + std::size_t(k) * n;
+      in.stress[k] = stress.data() + std::size_t(k) * m;
+      in.plastic_strain[k] = out.plastic_strain[k] = plastic.data() + std::size_t(k) * m;
+      out.stress[k] = out_stress.data() + std::size_t(k) * m;
+      inc.strain[k] = de.data() + std::size_t(k) * m;
     }
     in.equivalent_plastic_strain = out.equivalent_plastic_strain = eq.data();
     inc.dt_all = dt;
-    update_batch(mat, n, in, inc, out, ResultArrays<T>{status.data(), nullptr, nullptr, nullptr, tangent.empty() ? nullptr : tangent.data()});
+    update_batch(mat, n, in, inc, out, ResultArrays<T>{status.data(), nullptr, nullptr, nullptr, tangent.empty() ? nullptr : tangent.data(), m});
   }
 };
 } // namespace

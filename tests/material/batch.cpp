@@ -3,8 +3,10 @@
 // elastic when its F is far below rounding; all other points run the scalar update), on a mixed
 // batch of elastic, plastic, Lode-corner, near-surface, hydrostatic and non-finite points, with
 // a point count that is not a multiple of the SIMD width, with and without the tangent, in place
-// and out of place, for the sharp surface with the cap (vectorised), the rounded surface and
-// explicit Euler (scalar), and the elastic law alone.
+// and out of place (in place with a padded tangent stride), for the sharp surface with the cap
+// (vectorised; also cohesionless), the rounded surface and explicit Euler (scalar), and the
+// elastic law alone. The points include stresses near max/16, where the SIMD check stops, and
+// tiny ones, where its J2 underflows.
 #include "support.hpp"
 
 #include <icefrac/elastic/isotropic.hpp>
@@ -61,6 +63,13 @@ template <class T> void batch_points(std::size_t n, std::vector<MaterialState<T>
       }
       s = lo * d;
       de.setZero();
+    } else if (kind < 0.93) { // the magnitudes' ends: near max/16 (the SIMD check's range) and tiny
+      const double r = u01(rng);
+      const T big = std::numeric_limits<T>::max() / T(r < 0.25 ? 8 : r < 0.5 ? 64 : 1024), tiny = std::numeric_limits<T>::min();
+      s = test::random_sym6<T>(rng, T(1));
+      s *= r < 0.5 ? big : r < 0.75 ? T(4) * tiny : T(1e6) * tiny / std::numeric_limits<T>::epsilon();
+      de.setZero();
+      if (r < 0.75) states[i].plastic_strain.setZero();
     } else if (kind < 0.95) { // hydrostatic
       s = Sym6<T>::Zero();
       s.template head<3>().setConstant(T(-u01(rng) * 1e7));
@@ -83,7 +92,9 @@ template <class T, class M> void check_batch(const M& mat, const std::vector<Mat
                                               const std::vector<Sym6<T>>& incs, const std::vector<T>& dts, bool tangent,
                                               bool in_place) {
   const std::size_t n = states.size();
-  SoA<T> in(n, 13), out(n, 13), de(n, 6), tan(n, 36);
+  // the in-place runs also take a padded tangent stride (ResultArrays::tangent_stride)
+  const std::size_t tangent_stride = in_place ? n + 3 : n;
+  SoA<T> in(n, 13), out(n, 13), de(n, 6), tan(tangent_stride, 36);
   for (std::size_t i = 0; i < n; ++i) {
     for (int k = 0; k < 6; ++k) {
       in.field(k)[i] = states[i].stress[k];
@@ -109,7 +120,7 @@ template <class T, class M> void check_batch(const M& mat, const std::vector<Mat
   std::vector<UpdateWork> work(n, UpdateWork{-1, -1, -1});
   std::vector<T> diss(n);
   std::unique_ptr<bool[]> plastic(new bool[n]);
-  ResultArrays<T> res{status.data(), work.data(), diss.data(), plastic.get(), tangent ? tan.field(0) : nullptr};
+  ResultArrays<T> res{status.data(), work.data(), diss.data(), plastic.get(), tangent ? tan.field(0) : nullptr, in_place ? tangent_stride : 0};
   update_batch(mat, n, sin, inc, sout, res);
   int mismatches = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -149,6 +160,8 @@ TEMPLATE_TEST_CASE("update_batch equals Material::update bit for bit", "[materia
       check_batch<T>(Material(el, Perzyna(sharp, T(1e-7))), states, incs, dts, tangent, in_place);
       check_batch<T>(Material(el, RateIndependent(sharp)), states, incs, dts, tangent, in_place);
       check_batch<T>(Material(el, Perzyna(MohrCoulomb<T>(T(0.5e6), deg(T(30))), T(1e-7))), states, incs, dts, tangent, in_place);
+      // cohesionless (no offset in the yield check's tolerance, only the stress)
+      check_batch<T>(Material(el, Perzyna(MohrCoulomb<T>(T(0), deg(T(30))), T(1e-7))), states, incs, dts, tangent, in_place);
       check_batch<T>(Material(el, Perzyna(round, T(1e-7))), states, incs, dts, tangent, in_place);
       check_batch<T>(Material(el, Perzyna(sharp, T(1e-7)), ExplicitEuler{4}), states, incs, dts, tangent, in_place);
       check_batch<T>(Material(el), states, incs, dts, tangent, in_place);
