@@ -5,8 +5,8 @@
 // a point count that is not a multiple of the SIMD width, with and without the tangent, in place
 // and out of place (in place with a padded tangent stride), for the sharp surface with the cap
 // (vectorised; also cohesionless), the rounded surface and explicit Euler (scalar), and the
-// elastic law alone. The points include stresses near max/16, where the SIMD check stops, and
-// tiny ones, where its J2 underflows.
+// elastic law alone. The points include huge stresses, whose J2 overflows in the SIMD check, and
+// tiny ones, whose J2 underflows.
 #include "support.hpp"
 
 #include <icefrac/elastic/isotropic.hpp>
@@ -63,7 +63,7 @@ template <class T> void batch_points(std::size_t n, std::vector<MaterialState<T>
       }
       s = lo * d;
       de.setZero();
-    } else if (kind < 0.93) { // the magnitudes' ends: near max/16 (the SIMD check's range) and tiny
+    } else if (kind < 0.93) { // the magnitudes' ends: J2 overflows, or underflows
       const double r = u01(rng);
       const T big = std::numeric_limits<T>::max() / T(r < 0.25 ? 8 : r < 0.5 ? 64 : 1024), tiny = std::numeric_limits<T>::min();
       s = test::random_sym6<T>(rng, T(1));

@@ -174,9 +174,9 @@ template <class V, int N>
 
 /// The lanes whose trial stress is proven elastic, F(trial) <= -tol with tol = 1024 eps (sum |trial_k|
 /// + max |offset|), far above the rounding of either path's F, so that the scalar update would
-/// call them elastic too. First the circumscribed cone, from the unscaled J2: an overflow makes it
-/// +inf and the lane undecided, and an underflow is excluded by asking J2 >= min/eps (the terms
-/// lost are then below eps J2). Lanes the inscribed cone proves plastic go to the scalar update
+/// call them elastic too. First the circumscribed cone, from the unscaled J2: an overflow (J2 =
+/// +inf) or an underflow (J2 < min/eps, where the terms lost could exceed eps J2) leaves the lane
+/// undecided. Lanes the inscribed cone proves plastic go to the scalar update
 /// as they are. Only the others, near the surface (or tiny, or hydrostatic), take the exact F
 /// from the principal values of the trigonometric closed form (core/invariants.hpp) of the
 /// deviator scaled by its largest component; near a Lode corner, where the closed form
@@ -187,16 +187,15 @@ template <class V, int N>
   using T = typename V::value_type;
   using Mask = typename V::mask_type;
   using P = BatchPlanes<V, N>;
-  // below max/16 the sums and differences of components stay finite (squares may overflow to +inf)
-  const Mask in_range = stress_magnitude <= V(std::numeric_limits<T>::max() / T(16));
+  // with S = sum |trial_k| finite (lanes where it is not are refused by the caller's mask), the
+  // deviator's components and their differences are at most S: finite; squares may reach +inf
   const V mean = (trial[0] + trial[1] + trial[2]) * V(T(1) / T(3));
   const V d0 = trial[0] - mean, d1 = trial[1] - mean, d2 = trial[2] - mean;
   const V a = d0 - d1, b = d1 - d2, c = d2 - d0;
   const V j2 = (a * a + b * b + c * c) * V(T(1) / T(6)) + (trial[3] * trial[3] + trial[4] * trial[4] + trial[5] * trial[5]) * V(T(0.5));
   const V sq = stdx::sqrt(j2); // sqrt(J2) [Pa]
   const V tol = V(T(1024) * std::numeric_limits<T>::epsilon()) * (stress_magnitude + V(planes.offset_max));
-  const Mask resolved = in_range && j2 >= V(std::numeric_limits<T>::min() / std::numeric_limits<T>::epsilon()) &&
-                        j2 <= V(std::numeric_limits<T>::max());
+  const Mask resolved = j2 >= V(std::numeric_limits<T>::min() / std::numeric_limits<T>::epsilon()) && j2 <= V(std::numeric_limits<T>::max());
   V bound = P::max_cone(planes.outer, planes.outer_count, mean, sq);
   const Mask elastic = resolved && bound <= -tol;
   if (stdx::all_of(elastic)) return elastic;
@@ -204,7 +203,7 @@ template <class V, int N>
   // point does, so it runs only for lanes likely elastic, the mid-point of the cones <= 0
   // (routing only: a lane left to the scalar update gets the same result)
   const V lower = P::max_cone(planes.inner, planes.inner_count, mean, sq);
-  const Mask near = in_range && !elastic && !(resolved && (lower + bound) > V(T(0)));
+  const Mask near = !elastic && !(resolved && (lower + bound) > V(T(0)));
   if (stdx::none_of(near)) return elastic;
   return elastic || near_elastic(planes, trial, mean, tol, near);
 }
