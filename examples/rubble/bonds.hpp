@@ -54,11 +54,12 @@ template <class T> void Rubble<T>::bond_forces() {
       const Vec3<T> dt = d - dn * n;
       const T dtn = dt.norm();
       T& closure = s.closure[std::size_t(q)];
-      // the law on the point's share of the face (a force that overflows is out_of_range)
-      const CohesiveBondResult<T> r = law.update(st, Vec3<T>(dtn, T(0), dn - closure), g.share);
+      // the law per unit area; the point's force is its share of the face times the traction
+      const CohesiveResult<T> r = law.update(st, Vec3<T>(dtn, T(0), dn - closure));
       if (r.status != Status::ok) return Vec3<T>::Zero(); // non-finite pose: no force, state kept
-      const T fs = r.force[0];
-      T fn = r.force[2];
+      T fs = g.share * r.traction[0], fn = g.share * r.traction[2];
+      const T dissipated = g.share * r.dissipated;
+      if (!(std::isfinite(fs) && std::isfinite(fn) && std::isfinite(dissipated))) return Vec3<T>::Zero(); // overflowed: as above
       if (opt_.crushing && fn < -g.cap) { // the bulk yields in compression at C_x (perfectly plastic)
         const T elastic = -g.cap / (law.compression_stiffness() * g.share); // (k A)/4 == k (A/4): a power of 2
         const T next = dn - elastic;
@@ -68,7 +69,7 @@ template <class T> void Rubble<T>::bond_forces() {
       }
       const T ft = dtn > T(0) ? fs / dtn : T(0);
       const Vec3<T> F = ft * dt + fn * n;
-      s.dissipated += r.dissipated;
+      s.dissipated += dissipated;
       // work into the bond on this step's separation increment (trapezoidal rule)
       s.work += (F + s.last_force[std::size_t(q)]).dot(d - s.last[std::size_t(q)]) / T(2);
       s.last[std::size_t(q)] = d;
