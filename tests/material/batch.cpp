@@ -13,6 +13,7 @@
 #include <icefrac/material/batch.hpp>
 #include <icefrac/yield/tension_cutoff.hpp>
 
+#include <algorithm>
 #include <cstring>
 #include <memory>
 #include <vector>
@@ -115,7 +116,12 @@ template <class T, class M> void check_batch(const M& mat, const std::vector<Mat
   const StateArrays<T> sin = arrays(in), sout = in_place ? sin : arrays(out);
   IncrementArrays<T> inc;
   for (int k = 0; k < 6; ++k) inc.strain[k] = de.field(k);
-  inc.dt = dts.data();
+  // one value for all points: IncrementArrays::dt_all (update_batch decides gamma dt = 0 once)
+  const bool one_dt = std::all_of(dts.begin(), dts.end(), [&](T dt) { return same_bits(dt, dts[0]); });
+  if (one_dt)
+    inc.dt_all = dts[0];
+  else
+    inc.dt = dts.data();
   std::vector<Status> status(n);
   std::vector<UpdateWork> work(n, UpdateWork{-1, -1, -1});
   std::vector<T> diss(n);
@@ -165,6 +171,12 @@ TEMPLATE_TEST_CASE("update_batch equals Material::update bit for bit", "[materia
       check_batch<T>(Material(el, Perzyna(round, T(1e-7))), states, incs, dts, tangent, in_place);
       check_batch<T>(Material(el, Perzyna(sharp, T(1e-7)), ExplicitEuler{4}), states, incs, dts, tangent, in_place);
       check_batch<T>(Material(el), states, incs, dts, tangent, in_place);
+      for (const T dt : {T(1e-3), T(0), T(-1), std::numeric_limits<T>::quiet_NaN()}) { // one dt for all
+        INFO("dt_all " << dt);
+        const std::vector<T> one(n, dt);
+        check_batch<T>(Material(el, Perzyna(sharp, T(1e-7))), states, incs, one, tangent, in_place);
+        check_batch<T>(Material(el), states, incs, one, tangent, in_place);
+      }
     }
 }
 

@@ -11,9 +11,10 @@
 // surface, near a Lode corner where the closed form deflates, non-finite, explicit integrators,
 // rounded surfaces) runs the scalar update. So every result is the scalar path's, bit for bit:
 // elastic lanes compute sigma_tr with the scalar operation sequence (tests/material/batch.cpp).
-// A scalar lane is read from and written to its arrays directly (no result buffer per chunk),
-// and without a tangent requested no tangent is built: the batch costs the scalar update of its
-// plastic points plus the SIMD work of its elastic ones (bench/batch_profile.cpp).
+// Per block of 64 points, a SIMD pass writes every lane as elastic and marks the others, then a
+// scalar pass overwrites the marked points, read from and written to their arrays directly (no
+// result buffer, no tangent built unless asked): the batch costs the scalar update of those
+// points plus the SIMD pass (bench/batch_profile.cpp, README "Performance").
 #include "icefrac/core/invariants.hpp"
 #include "icefrac/core/status.hpp"
 #include "icefrac/elastic/isotropic.hpp"
@@ -176,9 +177,9 @@ template <class V, int N>
 /// + max |offset|), far above the rounding of either path's F, so that the scalar update would
 /// call them elastic too. First the circumscribed cone, from the unscaled J2: an overflow (J2 =
 /// +inf) or an underflow (J2 < min/eps, where the terms lost could exceed eps J2) leaves the lane
-/// undecided. Lanes the inscribed cone proves plastic go to the scalar update
-/// as they are. Only the others, near the surface (or tiny, or hydrostatic), take the exact F
-/// from the principal values of the trigonometric closed form (core/invariants.hpp) of the
+/// undecided. Lanes the cones place nearer the outside (mid-point of the inscribed and the
+/// circumscribed bound > 0) go to the scalar update as they are. Only the others, near the
+/// surface (or tiny, or hydrostatic), take the exact F from the principal values of the trigonometric closed form (core/invariants.hpp) of the
 /// deviator scaled by its largest component; near a Lode corner, where the closed form
 /// deflates, they are left to the scalar update, which decides with its own principal solve.
 template <class V, int N>
