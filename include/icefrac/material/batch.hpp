@@ -4,8 +4,8 @@
 // the native width: 2 doubles or 4 floats with SSE2). What runs in SIMD lanes is what most
 // points of a host's step do: the elastic predictor sigma_tr = sigma + D d eps (seed 000 eq 1),
 // the NaN/Inf guard, and the yield check F(sigma_tr) <= 0 (seed 000 eq 4 with the cap), first
-// by the circumscribed cone of every plane, then, for the lanes near the surface (neither that
-// cone nor the inscribed one decides), exactly from the principal values of the trigonometric
+// by the circumscribed cone of every plane, then, for the lanes between it and the inscribed
+// cone that lie nearer the inside, exactly from the principal values of the trigonometric
 // closed form (core/invariants.hpp). A lane is declared elastic only when its F is
 // below -tol, tol far above the rounding of either path's F; every other lane (plastic, near the
 // surface, near a Lode corner where the closed form deflates, non-finite, explicit integrators,
