@@ -70,8 +70,8 @@ struct Options {
   long max_steps = 2'000'000;
   long stress_every = 1;              // peak taken on every n-th step (Yade's stressUpdateInterval is 10)
   T area = -1;                        // stress area [m^2]; < 0: initial cross-section (plates) or neck (ends)
-  int threads = 1;                    // 0: OMP_NUM_THREADS if set, else every core. 1 by default: on a
-                                      // loaded 2-core machine a second thread measured 2.2x slower
+  int threads = 0;                    // 0: OMP_NUM_THREADS if set, else every core (2 threads are 1.4-1.5x
+                                      // faster than 1 on an idle 2-core machine, slower on a loaded one: pass 1 there)
 };
 
 /// One row of the history.

@@ -25,6 +25,7 @@ namespace fs = std::filesystem;
 
 
 int main(int argc, char** argv) {
+  scene::passive_waits_by_default(argv);
   Options o;
   std::string mode = "compression";
   std::string out = "runs/cylinder", export_packing, loading;
@@ -150,6 +151,7 @@ int main(int argc, char** argv) {
     j["cpu_ns_per_bond_step"] = r.cpu_ns_per_bond_step;
     j["mean_interactions"] = r.mean_interactions;
     j["threads"] = scene::threads();
+    j["omp_wait_policy"] = scene::wait_policy();
     j["interrupted"] = r.interrupted;
     j["stop_reason"] = r.stop_reason;
     if (!r.failed.empty()) j["failed"] = r.failed;

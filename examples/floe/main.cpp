@@ -25,6 +25,7 @@ using namespace icefrac;
 using T = double;
 
 int main(int argc, char** argv) {
+  scene::passive_waits_by_default(argv);
   floe::Params<T> p;
   CLI::App app{"icefrac-floe: an ice floe that fragments against a structure (seed 000)"};
   std::string out = "runs/floe", structure = "wall";

@@ -2,4 +2,7 @@
 // Run with no arguments for the default scene (event 1, sim 1-1); --help lists the options.
 #include "driver.hpp"
 
-int main(int argc, char** argv) { return icefrac::rubble::run_cli(argc, argv); }
+int main(int argc, char** argv) {
+  icefrac::scene::passive_waits_by_default(argv);
+  return icefrac::rubble::run_cli(argc, argv);
+}

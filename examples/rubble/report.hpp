@@ -81,6 +81,7 @@ template <class T> void write_summary(const Config& c, const Outcome& o) {
   j["bond_dissipation_j"] = o.dissipated;
   j["crushing_dissipation_j"] = o.crushed;
   j["threads"] = scene::threads();
+  j["omp_wait_policy"] = scene::wait_policy();
   j["wall_time_s"] = o.wall;
   // the step loop's wall time per block and step (sampling and VTK snapshots included)
   j["ns_per_block_step"] = o.steps > 0 && o.blocks > 0 ? 1e9 * o.step_wall / (double(o.steps) * double(o.blocks)) : 0.0;

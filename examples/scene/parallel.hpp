@@ -3,9 +3,13 @@
 // sum over particles or bonds is done in a fixed order, so a run gives bit-identical results
 // on 1 and on 2 threads (tested in tests/scene/determinism.cpp).
 #include <cstddef>
+#include <cstdlib>
 
 #if defined(_OPENMP)
 #include <omp.h>
+#endif
+#if defined(__linux__)
+#include <unistd.h>
 #endif
 
 namespace icefrac::scene {
@@ -24,6 +28,27 @@ inline void set_threads(int n) noexcept {
   if (n > 0) omp_set_num_threads(n);
 #else
   (void)n;
+#endif
+}
+
+/// OpenMP's wait policy (the OMP_WAIT_POLICY environment variable, or "" when unset).
+inline const char* wait_policy() noexcept {
+  const char* v = std::getenv("OMP_WAIT_POLICY");
+  return v ? v : "";
+}
+
+/// A driver's first call: unless the user chose a wait policy (OMP_WAIT_POLICY or
+/// GOMP_SPINCOUNT), runs the program again with OMP_WAIT_POLICY=passive. libgomp reads the
+/// policy once, before main, and by default a thread that reaches a barrier first spins for
+/// its partner: on a machine whose other jobs deschedule that partner, every barrier then waits
+/// a time slice (2 threads 3x slower than 1 on the cylinder at load 4; passive 1.5x faster
+/// than 1, README "Where the step goes"). exec keeps the process id, so signals and parents
+/// see one process; if exec fails the run goes on with the spinning default.
+inline void passive_waits_by_default([[maybe_unused]] char** argv) noexcept {
+#if defined(_OPENMP) && defined(__linux__)
+  if (std::getenv("OMP_WAIT_POLICY") || std::getenv("GOMP_SPINCOUNT")) return;
+  if (setenv("OMP_WAIT_POLICY", "passive", 1) != 0) return;
+  execv("/proc/self/exe", argv);
 #endif
 }
 

@@ -10,6 +10,14 @@ foreach(driver cylinder rubble floe)
     set_tests_properties(${name} PROPERTIES LABELS drivers TIMEOUT 120)
   endforeach()
 endforeach()
+# the cylinder and rubble summaries record the wait policy
+foreach(driver cylinder rubble)
+  set(name "drivers: ${driver} wait policy")
+  add_test(NAME ${name}
+           COMMAND bash ${script} wait-policy $<TARGET_FILE:icefrac-${driver}> ${CMAKE_CURRENT_BINARY_DIR}/${driver}-wait-policy
+                   ${CMAKE_COMMAND} ${CMAKE_CURRENT_SOURCE_DIR}/json_field.cmake)
+  set_tests_properties(${name} PROPERTIES LABELS drivers TIMEOUT 120)
+endforeach()
 # a 64 KiB tmpfs needs root and a working mount: skipped (77) with the reason otherwise
 add_test(NAME "drivers: full filesystem"
          COMMAND bash ${script} full-disk "$<TARGET_FILE:icefrac-cylinder>;$<TARGET_FILE:icefrac-rubble>;$<TARGET_FILE:icefrac-floe>"

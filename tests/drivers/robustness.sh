@@ -3,11 +3,13 @@
 #   robustness.sh options   <driver> <work dir> <cmake> <json_field.cmake>
 #   robustness.sh interrupt <driver> <work dir> <cmake> <json_field.cmake>
 #   robustness.sh full-disk "<cylinder>;<rubble>;<floe>" <work dir> <cmake> <json_field.cmake>
+#   robustness.sh wait-policy <driver> <work dir> <cmake> <json_field.cmake>
 # options: each bad option of the driver's table exits in [1, 127] with ONE line on stderr that
 #   names the option. interrupt: SIGINT once the run steps -> 130, SIGTERM as soon as the run
 #   folder exists (the cylinder is then generating its packing) -> 143; both leave a valid
 #   summary.json with "interrupted": true and less reached than requested. full-disk: each
 #   driver on a 64 KiB tmpfs exits non-zero naming a file there (root and mount only, else 77).
+#   wait-policy: a run records OpenMP's wait policy, passive unless the caller set one.
 set -u
 kind=$1 driver=$2 work=$3 cmake=$4 json=$5
 failures=0
@@ -109,6 +111,29 @@ if [ "$kind" = interrupt ]; then
     field $summary reached > /dev/null || fail "SIG$signal: summary has no 'reached'"
     [ ! -e $summary.tmp ] || fail "SIG$signal: the temporary summary is left behind"
     echo "SIG$signal: exit $rc, reached $(field $summary reached | tr -d ' \n')"
+  done
+  exit $((failures > 0))
+fi
+
+if [ "$kind" = wait-policy ]; then
+  # unless the user chose one, a driver re-runs itself with OpenMP's passive wait policy
+  # (scene/parallel.hpp); a policy the user set is kept
+  for policy in unset active; do
+    out=run_$policy
+    if [ $policy = unset ]; then
+      # shellcheck disable=SC2046
+      env -u OMP_WAIT_POLICY -u GOMP_SPINCOUNT "$driver" $(tiny "$driver") $(short_run "$driver") --out $out > /dev/null 2> stderr.txt < /dev/null
+      expected=passive
+    else
+      # shellcheck disable=SC2046
+      env OMP_WAIT_POLICY=$policy "$driver" $(tiny "$driver") $(short_run "$driver") --out $out > /dev/null 2> stderr.txt < /dev/null
+      expected=$policy
+    fi
+    rc=$?
+    [ $rc -eq 0 ] || { fail "$policy: exit $rc ($(head -c 300 stderr.txt))"; continue; }
+    got=$(field $out/summary.json omp_wait_policy)
+    [ "$got" = $expected ] || fail "OMP_WAIT_POLICY $policy: the run used '$got', expected $expected"
+    echo "OMP_WAIT_POLICY $policy: the run used $got"
   done
   exit $((failures > 0))
 fi
