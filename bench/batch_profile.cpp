@@ -131,7 +131,11 @@ template <class T> struct Runner {
 } // namespace
 
 int main(int argc, char** argv) {
-  padded = !(argc > 2 && std::string(argv[2]) == "unpadded");
+  if (argc > 3 || (argc == 3 && std::string(argv[2]) != "unpadded")) {
+    std::fprintf(stderr, "%s: unknown argument '%s' (only 'unpadded' may follow the variant)\n", argv[0], argv[argc - 1]);
+    return 2;
+  }
+  padded = argc < 3;
   Runner<float> rf;
   Runner<double> rd;
   const std::string what = argc > 1 ? argv[1] : "";
