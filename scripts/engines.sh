@@ -27,6 +27,7 @@ if [ "${found:-0}" -eq 0 ]; then
   echo "engines: no engine tests found (examples/lammps: $([ -d examples/lammps ] && echo present || echo absent)," \
        "examples/dealii: $([ -d examples/dealii ] && echo present || echo absent))"
 else
-  ctest --test-dir build/release -L engines --output-on-failure
+  # -j2: ctest gives an np2 test both cores (PROCESSORS 2) and runs np1 tests side by side
+  ctest --test-dir build/release -L engines --output-on-failure -j2
 fi
 echo "engines: finished in $(( $(date +%s) - start )) s"

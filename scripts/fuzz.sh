@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer harnesses of tests/fuzz with clang++ (ASan + UBSan) and runs each from its
+# Builds the libFuzzer harnesses of tests/fuzz with clang++ (ASan + UBSan) and runs each (one per core at once) from its
 # seed corpus with a fixed libFuzzer seed (FUZZ_SEED, default 1) for at most FUZZ_RUNS (200000)
 # executions or FUZZ_SECONDS (30), whichever ends first. With a fixed seed and corpus, and
 # -use_cmp=0 (comparison tracing makes the mutations depend on addresses), the inputs are one
@@ -25,20 +25,18 @@ if [ ${#harnesses[@]} -eq 0 ]; then
   done
 fi
 cmake --build build/fuzz -j2 --target "${harnesses[@]/#/icefrac-fuzz-}"
-status=0
-for h in "${harnesses[@]}"; do
-  work=build/fuzz/corpus/$h findings=build/fuzz/findings/$h
+# one harness's run; its report goes to build/fuzz/<harness>.report, its result to .status
+fuzz_one() {
+  local h=$1 work=build/fuzz/corpus/$1 findings=build/fuzz/findings/$1 log=build/fuzz/$1.log t0 result elapsed runs found slow
   rm -rf "$work" "$findings"
   mkdir -p "$work" "$findings"
   cp tests/fuzz/corpus/"$h"/* "$work"/ 2>/dev/null || true
-  log=build/fuzz/$h.log
   t0=$(date +%s)
   if UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 build/fuzz/tests/fuzz/icefrac-fuzz-"$h" "$work" \
       -seed="${FUZZ_SEED:-1}" -use_cmp=0 -max_total_time="$seconds" -runs="$max_runs" -print_final_stats=1 -artifact_prefix="$findings/" -max_len=512 >"$log" 2>&1; then
     result=clean
   else
     result=FINDING
-    status=1
   fi
   elapsed=$(( $(date +%s) - t0 ))
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo '?')
@@ -46,10 +44,26 @@ for h in "${harnesses[@]}"; do
   # that took over 10 s (kept to look at, not contract breaks)
   found=$(find "$findings" -type f ! -name "slow-unit-*" | wc -l)
   slow=$(find "$findings" -type f -name "slow-unit-*" | wc -l)
-  echo "fuzz: $h: $runs executions, $elapsed s, $found findings ($result), $slow slow inputs kept"
-  if [ "$result" != clean ]; then
-    grep -m3 -E 'contract broken|ERROR: |runtime error' "$log" || tail -5 "$log"
-    ls "$findings"
-  fi
+  {
+    echo "fuzz: $h: $runs executions, $elapsed s, $found findings ($result), $slow slow inputs kept"
+    if [ "$result" != clean ]; then
+      grep -m3 -E 'contract broken|ERROR: |runtime error' "$log" || tail -5 "$log"
+      ls "$findings"
+    fi
+  } > build/fuzz/"$h".report
+  echo "$result" > build/fuzz/"$h".status
+}
+# the harnesses are single-threaded: as many at once as there are cores (each keeps its fixed
+# seed, so its inputs do not depend on what runs beside it)
+jobs_max=$(nproc)
+for h in "${harnesses[@]}"; do
+  while [ "$(jobs -rp | wc -l)" -ge "$jobs_max" ]; do wait -n || true; done
+  fuzz_one "$h" &
+done
+wait
+status=0
+for h in "${harnesses[@]}"; do
+  cat build/fuzz/"$h".report
+  [ "$(cat build/fuzz/"$h".status 2>/dev/null)" = clean ] || status=1
 done
 exit $status
