@@ -4,6 +4,7 @@
 // on 1 and on 2 threads (tested in tests/scene/determinism.cpp).
 #include <cstddef>
 #include <cstdlib>
+#include <cstring>
 
 #if defined(_OPENMP)
 #include <omp.h>
@@ -43,10 +44,13 @@ inline const char* wait_policy() noexcept {
 /// its partner: on a machine whose other jobs deschedule that partner, every barrier then waits
 /// a time slice (2 threads 3x slower than 1 on the cylinder at load 4; passive 1.5x faster
 /// than 1, README "Where the step goes"). exec keeps the process id, so signals and parents
-/// see one process; if exec fails the run goes on with the spinning default.
+/// see one process; if exec fails the run goes on with the spinning default. Not under valgrind,
+/// whose tool would not follow the exec (the README's callgrind recipes).
 inline void passive_waits_by_default([[maybe_unused]] char** argv) noexcept {
 #if defined(_OPENMP) && defined(__linux__)
   if (std::getenv("OMP_WAIT_POLICY") || std::getenv("GOMP_SPINCOUNT")) return;
+  // under valgrind (its preload library) exec would leave the tool: profile the run as it is
+  if (const char* pre = std::getenv("LD_PRELOAD"); pre && std::strstr(pre, "vgpreload")) return;
   if (setenv("OMP_WAIT_POLICY", "passive", 1) != 0) return;
   execv("/proc/self/exe", argv);
 #endif
