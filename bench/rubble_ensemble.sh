@@ -4,7 +4,8 @@
 # against seed 001 Tables 2-3 (measured panels) and 10-11 (measured P_t and the paper's CEM).
 #   bench/rubble_ensemble.sh [build-dir] [extra icefrac-rubble options...]
 #   N=4 EVENTS="1 2" nice -n 10 bench/rubble_ensemble.sh build/release --threads 2
-# Each event's folder runs/rubble_ensemble/event<e>/ holds summary.json, the plots
+#   OUT=runs/no_pile_up EVENTS=2 bench/rubble_ensemble.sh build/release --threads 1 --no-pile-up
+# Each event's folder $OUT/event<e>/ (OUT: runs/rubble_ensemble) holds summary.json, the plots
 # ensemble_force.png and ensemble_panels.png, and one run folder per seed. Prints Markdown tables.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,7 +15,7 @@ exe="$build/examples/icefrac-rubble"
 [ -x "$exe" ] || { echo "no $exe: build the target icefrac-rubble first" >&2; exit 1; }
 n="${N:-4}"
 for e in ${EVENTS:-1 2}; do
-  out="runs/rubble_ensemble/event$e"
+  out="${OUT:-runs/rubble_ensemble}/event$e"
   "$exe" --event "$e" --ensemble "$n" --out "$out" --quiet "$@" > /dev/null
   python3 - "$out" <<'PY'
 import json, sys
@@ -27,6 +28,12 @@ for k in ("peak", "mean", "std"):
     key = k + "_force_mn"
     print("| %s | %.2f | %.2f | %.3f +- %.3f | %s |" % (k, m[key], p[key], j[key]["mean"], j[key]["std"],
           " ".join("%.3f" % r[key] for r in j["runs"])))
+h = j["second_half"]
+for k in ("peak", "mean", "std"):
+    key = k + "_force_mn"
+    print("| %s, t >= %.1f s | %.2f | %.2f | %.3f +- %.3f | %s |" % (k, h["from_s"], m[key], p[key], h[key]["mean"], h[key]["std"],
+          " ".join("%.3f" % r["second_half"][key] for r in j["runs"])))
+print("\neroded / piled blocks per seed: " + " ".join("%d/%d" % (r["eroded_blocks"], r["piled_blocks"]) for r in j["runs"]))
 print("\n| panel | " + " | ".join(str(q["panel"]) for q in j["panels"]) + " |")
 print("|---" * 10 + "|")
 for what in ("mean", "max"):

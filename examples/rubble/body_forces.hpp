@@ -19,6 +19,9 @@ template <class T> void Rubble<T>::body_forces() {
     if (p_.blocked[q] != 0) return;
     water_forces(q);
   });
+  if (opt_.pile_up)
+    for (std::size_t q = 0; q < p_.size(); ++q)
+      if (through_[q]) pile_up(q); // serially, in block order: each piece looks for room among the others
   panels_.fill(T(0));
   structure_force_.setZero();
   for (std::size_t q = 0; q < p_.size(); ++q) {
@@ -52,8 +55,9 @@ template <class T> std::pair<Footprint<T>, T> Rubble<T>::footprint(std::size_t q
 }
 
 /// Block q against the lighthouse: the part the wall has entered crushes at C_x over H times the
-/// chord, behind the elastic spring; a block crushed through its extent is eroded (LS-DYNA's
-/// eroding contact). Returns true when q was eroded on this step.
+/// chord, behind the elastic spring; a block crushed through its extent is piled up (pile_up), or
+/// eroded (LS-DYNA's eroding contact) when it already was or RunOptions::pile_up is off. Returns
+/// true when q was crushed through on this step.
 template <class T> bool Rubble<T>::structure_contact(std::size_t q) {
   // a block farther from the axis than R plus its half diagonal cannot reach the wall: what the
   // footprint would give then (depth < 0) without computing it
@@ -77,14 +81,67 @@ template <class T> bool Rubble<T>::structure_contact(std::size_t q) {
     }
   }
   if (w.depth > T(0) && (w.through || crush_[q] > opt_.erosion * w.extent)) {
+    wall_springs_[q] = {};
+    if (opt_.pile_up && !loose_[q]) {
+      through_[q] = 1;
+      return true;
+    }
     eroded_[q] = 1;
     p_.prescribe(q, Vec3<T>::Zero());
-    wall_springs_[q] = {};
     return true;
   }
   if (elastic > T(0)) wall_force(q, w, elastic, crushing);
   else wall_springs_[q] = {};
   return false;
+}
+
+/// Crushed ice piles up instead of vanishing (seed 001 section 5: "ice rubble accumulated above
+/// and below water line", the paper's crushed bulk elements stay in the model): block q, crushed
+/// through, leaves the sheet as a loose piece of rubble. Its ice is not lost: the whole block, its
+/// mass and inertia, moves out of the sheet's plane beside the wall, on the top of the sheet if it
+/// came from the upper half of the thickness (else under it, where it floats up against the
+/// sheet), at the first height where its contact sphere overlaps no other block, moving with the
+/// wall. It keeps no bond; crushed through a second time, it is eroded. The lift is an instant
+/// extrusion: the work against weight and buoyancy it skips is not in the energy books.
+template <class T> void Rubble<T>::pile_up(std::size_t q) {
+  through_[q] = 0;
+  loose_[q] = 1;
+  crush_[q] = T(0);
+  const Block<T>& b = field_.blocks[q];
+  const T r = p_.radius[q];
+  // beside the wall on the line from the axis through the block, its footprint clear of the wall
+  Vec3<T> out(p_.position[q][0], p_.position[q][1] - structure_y_, T(0));
+  const T len = out.norm();
+  out = len > T(0) ? Vec3<T>(out / len) : Vec3<T>(T(0), T(-1), T(0));
+  const T radial = field_.spec.structure_radius + std::hypot(b.half[0], b.half[1]) * T(1.01);
+  const Vec3<T> plan = Vec3<T>(T(0), structure_y_, T(0)) + radial * out;
+  const T bottom = -field_.spec.draft(), top = bottom + field_.spec.thickness;
+  const bool above = p_.position[q][2] >= (top + bottom) / T(2);
+  const T first = above ? top + b.half[2] * T(1.01) : bottom - b.half[2] * T(1.01);
+  const T rise = (above ? T(2) : T(-2)) * b.half[2] * T(1.01);
+  const auto clear = [&](const Vec3<T>& c) {
+    for (std::size_t k = 0; k < p_.size(); ++k) {
+      if (k == q || eroded_[k]) continue;
+      const T gap = r + p_.radius[k];
+      if ((p_.position[k] - c).squaredNorm() < gap * gap) return false;
+    }
+    return true;
+  };
+  constexpr int levels = 8; // a pile this high has long slid off in any real scene
+  for (int level = 0; level < levels; ++level) {
+    const Vec3<T> c = plan + Vec3<T>(T(0), T(0), first + T(level) * rise);
+    if (!clear(c)) continue;
+    p_.position[q] = c;
+    p_.velocity[q] = -drift(); // at rest on the ground, as the wall
+    p_.angular_velocity[q].setZero();
+    p_.force[q].setZero(); // the forces of this step were those of its place in the sheet
+    p_.torque[q].setZero();
+    p_.blocked[q] = 0;
+    bonded_dirty_ = true; // new neighbours: search again at the end of the step
+    return;
+  }
+  eroded_[q] = 1; // no room left beside the wall: the ice clears away
+  p_.prescribe(q, Vec3<T>::Zero());
 }
 
 /// The wall's force on block q at its elastic overlap [m] (the dashpot off while it crushes, as

@@ -1,7 +1,7 @@
 #pragma once
 // The bonds between blocks: 2 x 2 points per face, each a mixed-mode TSLC cohesive point (seed
 // 001 eq 8-11) whose normal compression is capped by the bulk crushing strength C_x (eq 6-7);
-// a bond is deleted when intfail of its points have failed or a block it holds is eroded.
+// a bond is deleted when intfail of its points have failed or a block it holds is crushed through.
 #include "simulation.hpp"
 
 namespace icefrac::rubble {
@@ -26,7 +26,7 @@ template <class T> void Rubble<T>::bond_forces() {
     s.dissipated = T(0);
     s.work = T(0);
     s.crushed = T(0);
-    if (eroded_[i] || eroded_[j]) { // a block crushed away takes its bonds with it
+    if (eroded_[i] | eroded_[j] | loose_[i] | loose_[j]) { // a block crushed away or loose takes its bonds with it
       out.keep = false;
       return out;
     }

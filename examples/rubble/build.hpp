@@ -64,6 +64,8 @@ template <class T> void Rubble<T>::build() {
   crush_.assign(n, T(0));
   crush_step_.assign(n, T(0));
   eroded_.assign(n, 0);
+  loose_.assign(n, 0);
+  through_.assign(n, 0);
   face_area_.resize(n);
   for (std::size_t q = 0; q < n; ++q) face_area_[q] = T(4) * field_.blocks[q].half[0] * field_.blocks[q].half[2];
   reach2_.resize(n);

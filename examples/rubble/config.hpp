@@ -28,12 +28,13 @@ struct Config {
   double width = 5 * lighthouse_diameter;  ///< [m]
   double length = 6 * lighthouse_diameter; ///< [m]
   double mass_scaling = -1;
-  double dt_safety = 0.5;
+  double dt_safety = 0.8;
   double scatter = -1;       ///< < 0: 0, or ensemble_scatter with --ensemble
   unsigned long long seed = 1;
   int ensemble = 0;          ///< > 0: that many runs, seeds seed .. seed + ensemble - 1
   int intfail = 4;
   bool no_structure = false;
+  bool no_pile_up = false;
   int threads = 0;
   std::string out = "runs/rubble";
   double vtk_interval = -1; ///< [s]; 0: none; < 0: about 10 snapshots
@@ -99,6 +100,7 @@ inline void add_options(CLI::App& app, Config& c) {
       ->check(CLI::Range(1, 1000));
   app.add_option("--intfail", c.intfail, "failed points (of 4) that delete a bond")->check(CLI::Range(1, 4));
   app.add_flag("--no-structure", c.no_structure, "remove the lighthouse (the field drifts freely)");
+  app.add_flag("--no-pile-up", c.no_pile_up, "erode blocks crushed through at the wall instead of piling their ice up beside it");
   app.add_option("--threads", c.threads, "OpenMP threads (0: the default)")->check(CLI::Range(0, 1024));
   app.add_option("--out", c.out, "run folder");
   app.add_option("--vtk-interval", c.vtk_interval, "simulated seconds between VTK snapshots (0: none; at least --duration / 1000: at most 1000 files a run)")

@@ -39,6 +39,7 @@ inline Spread spread(const std::vector<double>& x) {
 /// The ensemble's figures: each of a run's statistics, as its spread over the members.
 struct EnsembleStatistics {
   Spread peak, mean, stdev;                                  ///< of P_t [MN]
+  Spread half_peak, half_mean, half_stdev;                   ///< of P_t [MN] over each record's second half
   std::array<Spread, panel_count> panel_mean{}, panel_max{}, panel_std{}; ///< [kN/m]
 };
 
@@ -53,6 +54,9 @@ inline EnsembleStatistics ensemble_statistics(const std::vector<Outcome>& member
   e.peak = over([](const Outcome& o) { return o.total.peak; });
   e.mean = over([](const Outcome& o) { return o.total.mean; });
   e.stdev = over([](const Outcome& o) { return o.total.stdev; });
+  e.half_peak = over([](const Outcome& o) { return o.second_half.peak; });
+  e.half_mean = over([](const Outcome& o) { return o.second_half.mean; });
+  e.half_stdev = over([](const Outcome& o) { return o.second_half.stdev; });
   for (std::size_t i = 0; i < std::size_t(panel_count); ++i) {
     e.panel_mean[i] = over([i](const Outcome& o) { return o.line_load[i].mean; });
     e.panel_max[i] = over([i](const Outcome& o) { return o.line_load[i].peak; });
@@ -104,6 +108,10 @@ inline void write_ensemble_summary(const Config& c, const std::vector<Outcome>& 
   j["peak_force_mn"] = to_json(e.peak);
   j["mean_force_mn"] = to_json(e.mean);
   j["std_force_mn"] = to_json(e.stdev);
+  j["second_half"] = {{"from_s", members.empty() ? 0.0 : members.front().simulated / 2},
+                      {"peak_force_mn", to_json(e.half_peak)},
+                      {"mean_force_mn", to_json(e.half_mean)},
+                      {"std_force_mn", to_json(e.half_stdev)}};
   j["measured"] = {{"peak_force_mn", meas.peak_mn}, {"mean_force_mn", meas.mean_mn}, {"std_force_mn", meas.std_mn},
                    {"source", c.event == 1 ? "seed 001 Table 10" : "seed 001 Table 11"}};
   j["paper_simulation"] = {{"peak_force_mn", sim->paper_peak_mn}, {"mean_force_mn", sim->paper_mean_mn},
@@ -130,8 +138,12 @@ inline void write_ensemble_summary(const Config& c, const std::vector<Outcome>& 
                     {"peak_time_s", o.total.peak_time},
                     {"mean_force_mn", o.total.mean},
                     {"std_force_mn", o.total.stdev},
+                    {"second_half", {{"peak_force_mn", o.second_half.peak}, {"mean_force_mn", o.second_half.mean},
+                                     {"std_force_mn", o.second_half.stdev}}},
                     {"panel_mean_kn_per_m", lm},
                     {"bonds_remaining", o.bonds_left},
+                    {"eroded_blocks", o.eroded},
+                    {"piled_blocks", o.piled},
                     {"wall_time_s", o.wall}});
   }
   j["runs"] = runs;
@@ -210,6 +222,9 @@ inline std::string ensemble_table(const Config& c, const EnsembleStatistics& e, 
   row("peak", m.peak_mn, sim->paper_peak_mn, e.peak);
   row("mean", m.mean_mn, sim->paper_mean_mn, e.mean);
   row("std", m.std_mn, sim->paper_std_mn, e.stdev);
+  row("peak, 2nd half", m.peak_mn, sim->paper_peak_mn, e.half_peak);
+  row("mean, 2nd half", m.mean_mn, sim->paper_mean_mn, e.half_mean);
+  row("std, 2nd half", m.std_mn, sim->paper_std_mn, e.half_stdev);
   return s;
 }
 

@@ -35,6 +35,7 @@ template <class T> void write_summary(const Config& c, const Outcome& o) {
   j["bonds"] = o.bonds;
   j["bonds_remaining"] = o.bonds_left;
   j["eroded_blocks"] = o.eroded;
+  j["piled_blocks"] = o.piled;
   j["block_size_m"] = c.block;
   j["layers"] = c.layers;
   j["coarsening"] = c.coarsening;
@@ -52,6 +53,10 @@ template <class T> void write_summary(const Config& c, const Outcome& o) {
   j["peak_force_mn"] = o.total.peak;
   j["mean_force_mn"] = o.total.mean;
   j["std_force_mn"] = o.total.stdev;
+  j["second_half"] = {{"from_s", o.simulated / 2},
+                      {"peak_force_mn", o.second_half.peak},
+                      {"mean_force_mn", o.second_half.mean},
+                      {"std_force_mn", o.second_half.stdev}};
   j["measured"] = {{"peak_force_mn", meas.peak_mn}, {"mean_force_mn", meas.mean_mn}, {"std_force_mn", meas.std_mn},
                    {"source", c.event == 1 ? "seed 001 Table 10" : "seed 001 Table 11"}};
   j["paper_simulation"] = {{"peak_force_mn", sim->paper_peak_mn}, {"mean_force_mn", sim->paper_mean_mn},

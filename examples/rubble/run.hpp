@@ -34,8 +34,9 @@ struct Outcome {
   std::vector<std::array<double, panel_count>> panel; ///< [N], window means
   std::vector<double> px, py, pt;                  ///< [N]
   Stats total;                                     ///< of P_t [MN]
+  Stats second_half;                               ///< of P_t [MN] over the record's second half, after the load has built up
   std::array<Stats, panel_count> line_load{};      ///< [kN/m]
-  std::size_t blocks = 0, fine_blocks = 0, bonds = 0, bonds_left = 0, eroded = 0;
+  std::size_t blocks = 0, fine_blocks = 0, bonds = 0, bonds_left = 0, eroded = 0, piled = 0;
   double dt = 0, simulated = 0, wall = 0, dissipated = 0;
   double step_wall = 0; ///< [s] of the step loop alone (no build, no writing after it)
   double mean_drift_speed = 0; ///< of the free blocks at the end [m/s]
@@ -73,6 +74,7 @@ template <class T> Rubble<T> make_scene(const Config& c) {
   opt.mass_scaling = T(c.mass_scaling);
   opt.dt_safety = T(c.dt_safety);
   opt.structure = !c.no_structure;
+  opt.pile_up = !c.no_pile_up;
   opt.intfail = c.intfail;
   opt.scatter = T(c.scatter);
   opt.seed = c.seed;
@@ -149,6 +151,7 @@ template <class T> void close_outcome(const Rubble<T>& rubble, Outcome& o) {
   o.dissipated = double(rubble.bond_dissipation());
   o.crushed = double(rubble.crushing_dissipation());
   o.eroded = rubble.eroded();
+  o.piled = rubble.piled();
   double vs = 0;
   std::size_t nf = 0;
   for (std::size_t q = 0; q < rubble.particles().size(); ++q)
@@ -160,6 +163,9 @@ template <class T> void close_outcome(const Rubble<T>& rubble, Outcome& o) {
   std::vector<double> mn(o.pt.size());
   for (std::size_t k = 0; k < o.pt.size(); ++k) mn[k] = o.pt[k] * 1e-6;
   o.total = statistics(o.time, mn);
+  // a measured event starts with load already on the structure (seed 001 section 5); a run
+  // starts from first contact, so the first half of a short record is mostly that build-up
+  if (!mn.empty()) o.second_half = window_statistics<double>(o.time, mn, o.time.back() / 2, o.time.back());
   for (int i = 0; i < panel_count; ++i) {
     std::vector<double> line(o.panel.size());
     for (std::size_t k = 0; k < o.panel.size(); ++k) line[k] = o.panel[k][std::size_t(i)] / panel_width * 1e-3;

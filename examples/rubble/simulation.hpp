@@ -9,7 +9,9 @@
 // has entered crushes at C_x over the block's height times the wall's chord inside the footprint
 // (seed 001 eq 6-7 over the true contact area), behind a stiff elastic spring E* H; friction is
 // the ice-structure set. The contact dashpot damps only the elastic overlap, so it adds nothing
-// while a block crushes. A block crushed through its extent is eroded.
+// while a block crushes. A block crushed through its extent leaves the sheet as loose rubble
+// piled beside the wall, above or below the sheet (seed 001 section 5); crushed through a second
+// time, it is eroded.
 //
 // The scene is integrated in the frame that drifts with the field (Galilean): the field starts at
 // rest, its driven ring is held at rest, and the lighthouse moves at -V along Y. Positions of
@@ -51,7 +53,7 @@ namespace icefrac::rubble {
 template <class T> struct RunOptions {
   T drift_speed = T(0.25);     ///< V [m/s] of the field (driven ring and initial state) over the ground
   T mass_scaling = T(1);       ///< inertial mass / physical mass [-] >= 1 (weight and buoyancy use the physical mass)
-  T dt_safety = T(0.5);       ///< fraction of the stable step 2/omega_max [-]
+  T dt_safety = T(0.8);       ///< fraction of the stable step 2/omega_max [-] (README: the time step)
   bool structure = true;       ///< the lighthouse is there
   int intfail = 4;             ///< failed points (of 4) that delete a bond (LS-DYNA INTFAIL)
   T scatter = T(0);            ///< bond strengths scaled by a factor uniform in [1 - s, 1 + s] [-]
@@ -59,6 +61,7 @@ template <class T> struct RunOptions {
   T gravity = T(9.81);         ///< [m/s^2]
   bool crushing = true;        ///< bulk compressive strength C_x caps compression (seed 001 eq 6-7)
   T erosion = T(1);            ///< a block crushed against the structure through this fraction of its extent is eroded [-]
+  bool pile_up = true;         ///< the ice of a crushed-through block piles up beside the wall instead of vanishing (body_forces.hpp)
 };
 
 /// What a bond's step needs of its face, in the blocks' initial frames (constant): the 4 points
@@ -160,6 +163,13 @@ public:
     return n;
   }
   bool is_eroded(std::size_t q) const noexcept { return eroded_[q] != 0; }
+  /// Blocks crushed loose and piled up beside the wall (RunOptions::pile_up).
+  std::size_t piled() const noexcept {
+    std::size_t n = 0;
+    for (auto e : loose_) n += e;
+    return n;
+  }
+  bool is_piled(std::size_t q) const noexcept { return loose_[q] != 0; }
   const BondLaw<T>& law(int face) const noexcept { return laws_[geometry_[std::size_t(face)].law]; }
   /// Failed bond points of each block [-], for pictures.
   std::vector<double> broken_fraction() const {
@@ -202,6 +212,7 @@ private:
   void body_forces();
   std::pair<Footprint<T>, T> footprint(std::size_t q) const noexcept;
   bool structure_contact(std::size_t q);
+  void pile_up(std::size_t q);
   void wall_force(std::size_t q, const WallCrush<T>& w, T elastic, bool crushing);
   void water_forces(std::size_t q);
 
@@ -230,6 +241,8 @@ private:
   std::vector<T> crush_, crush_step_, face_area_;
   std::vector<T> reach2_; ///< (R + |half|)^2: beyond this squared distance from the axis a block cannot touch the wall [m^2]
   std::vector<std::uint8_t> eroded_;
+  std::vector<std::uint8_t> loose_;   ///< crushed loose and piled up: no bonds, free rubble
+  std::vector<std::uint8_t> through_; ///< crushed through on this step, to be piled up (serially, in block order)
   T crush_dissipated_ = 0;
   Panels panels_{};
   Vec3<T> structure_force_ = Vec3<T>::Zero();

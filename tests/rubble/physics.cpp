@@ -113,6 +113,7 @@ TEST_CASE("a held block crushes against the wall at C_x over its height times th
   const auto m = material<T>();
   RunOptions<T> opt;
   opt.drift_speed = T(0.25);
+  opt.pile_up = false; // eroded when crushed through (the pile-up test below keeps its ice)
   // straight ahead of the axis, held (a boundary block): the wall comes at -V and enters its face
   Block<T> blk = cube<T>(Vec3<T>(T(0), -(R + gap + b / 2), T(0)), b);
   blk.boundary = true;
@@ -141,6 +142,54 @@ TEST_CASE("a held block crushes against the wall at C_x over its height times th
   CHECK(r.is_eroded(0));
   CHECK(opt.drift_speed * (r.time() - r.dt()) - gap == Approx(double(b)).margin(1e-3));
   r.step();
+  for (T p : r.panel_forces()) CHECK(p == 0);
+}
+
+TEST_CASE("a block crushed through piles its ice up beside the wall, above the sheet it left", "[rubble][crushing][pile-up]") {
+  using T = double;
+  const T b = T(0.76), R = T(lighthouse_diameter / 2), gap = T(0.05);
+  RunOptions<T> opt;
+  opt.drift_speed = T(0.25);
+  // two held blocks one above the other (the sheet's two layers) straight ahead of the axis
+  const T hz = b / 2;
+  std::vector<Block<T>> blocks;
+  for (int layer = 0; layer < 2; ++layer) {
+    Block<T> blk{Vec3<T>(T(0), -(R + gap + b / 2), -hz / 2 + T(layer) * hz), Vec3<T>(b / 2, b / 2, hz / 2), hz / 2, true, true};
+    blocks.push_back(blk);
+  }
+  Field<T> f = blocks_field<T>(blocks, b);
+  REQUIRE(f.faces.size() == 1); // bonded to each other across the horizontal face
+  Rubble<T> r(std::move(f), material<T>(), opt);
+  const T mass0 = r.particles().mass[0], mass1 = r.particles().mass[1];
+  const T bottom = -r.field().spec.draft(), top = bottom + b;
+  while (r.time() < T(4.5) && !(r.is_piled(0) && r.is_piled(1))) r.step();
+  // both crushed through together, when the wall had entered them by their extent, as eroded
+  // blocks are (the test above), but their ice is kept: loose, unbonded, free, not eroded
+  REQUIRE(r.is_piled(0));
+  REQUIRE(r.is_piled(1));
+  CHECK(opt.drift_speed * (r.time() - r.dt()) - gap == Approx(double(b)).margin(1e-3));
+  CHECK(r.eroded() == 0);
+  CHECK(r.particles().mass[0] == mass0); // the whole block's ice, no mass lost
+  CHECK(r.particles().mass[1] == mass1);
+  for (std::size_t q = 0; q < 2; ++q) {
+    const Vec3<T> x = r.particles().position[q];
+    CHECK(r.particles().blocked[q] == 0);
+    // beside the wall on the line through the axis, clear of it by its plan half diagonal
+    const T radial = std::hypot(x[0], x[1] - r.structure_y());
+    CHECK(radial == Approx(double(R + std::hypot(b / 2, b / 2) * T(1.01))).epsilon(1e-12));
+    CHECK(std::abs(x[0]) < 1e-12);
+    // one step after the lift it moves with the wall (at rest on the ground), up to one step of
+    // gravity and of the water's forces
+    CHECK(r.ground_velocity(q).norm() < T(9.81) * r.dt() * T(2));
+  }
+  // the upper layer's ice lies on the sheet's top face, the lower layer's under its bottom face
+  CHECK(r.particles().position[1][2] == Approx(double(top + hz / 2 * T(1.01))).margin(T(1e-6)));
+  CHECK(r.particles().position[0][2] == Approx(double(bottom - hz / 2 * T(1.01))).margin(T(1e-6)));
+  // contact spheres of the two pieces do not overlap
+  CHECK((r.particles().position[1] - r.particles().position[0]).norm() >= r.particles().radius[0] + r.particles().radius[1]);
+  // on the next step their bond is gone, and they are clear of the wall: no panel is loaded
+  r.step();
+  CHECK(r.bonds() == 0);
   for (T p : r.panel_forces()) CHECK(p == 0);
 }
 
