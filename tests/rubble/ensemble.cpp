@@ -80,6 +80,29 @@ TEST_CASE("an ensemble's figures are the mean and std of its members', which dif
   };
   for (const char* key : {"peak_force_mn", "mean_force_mn", "std_force_mn"})
     check_spread(e[key], [key](const nlohmann::json& m) { return m[key].get<double>(); });
+  for (const char* key : {"peak_force_mn", "mean_force_mn", "std_force_mn"})
+    check_spread(e["second_half"][key], [key](const nlohmann::json& m) { return m["second_half"][key].get<double>(); });
+  // a member's second half is the part of its record from half its simulated time on: the mean
+  // of those history.csv rows (9 significant digits each)
+  {
+    const nlohmann::json& m = member[0];
+    const double from = m["second_half"]["from_s"].get<double>();
+    CHECK(from == Approx(m["simulated_time_s"].get<double>() / 2).epsilon(1e-15));
+    std::ifstream csv(dir / "seed_7" / "history.csv");
+    std::string line;
+    std::getline(csv, line); // header; P_t is the last column
+    double sum = 0;
+    int rows = 0;
+    while (std::getline(csv, line)) {
+      if (std::stod(line.substr(0, line.find(','))) < from) continue;
+      sum += std::stod(line.substr(line.rfind(',') + 1)) * 1e-6;
+      ++rows;
+    }
+    REQUIRE(rows > 0);
+    const double peak = m["peak_force_mn"].get<double>();
+    CHECK(std::abs(sum / rows - m["second_half"]["mean_force_mn"].get<double>()) <= 1e-8 * peak);
+    CHECK(m["second_half"]["peak_force_mn"].get<double>() <= peak);
+  }
   for (std::size_t i = 0; i < 9; ++i)
     for (const char* key : {"mean_kn_per_m", "max_kn_per_m", "std_kn_per_m"})
       check_spread(e["panels"][i][key], [i, key](const nlohmann::json& m) { return m["panels"][i][key].get<double>(); });
