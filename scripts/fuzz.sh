@@ -56,6 +56,7 @@ fuzz_one() {
 # the harnesses are single-threaded: as many at once as there are cores (each keeps its fixed
 # seed, so its inputs do not depend on what runs beside it)
 jobs_max=$(nproc)
+for h in "${harnesses[@]}"; do rm -f build/fuzz/"$h".report build/fuzz/"$h".status; done # no stale "clean"
 for h in "${harnesses[@]}"; do
   while [ "$(jobs -rp | wc -l)" -ge "$jobs_max" ]; do wait -n || true; done
   fuzz_one "$h" &
@@ -63,7 +64,7 @@ done
 wait
 status=0
 for h in "${harnesses[@]}"; do
-  cat build/fuzz/"$h".report
+  cat build/fuzz/"$h".report 2>/dev/null || echo "fuzz: $h: no report (its run died)"
   [ "$(cat build/fuzz/"$h".status 2>/dev/null)" = clean ] || status=1
 done
 exit $status

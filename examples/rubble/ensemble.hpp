@@ -108,7 +108,7 @@ inline void write_ensemble_summary(const Config& c, const std::vector<Outcome>& 
   j["peak_force_mn"] = to_json(e.peak);
   j["mean_force_mn"] = to_json(e.mean);
   j["std_force_mn"] = to_json(e.stdev);
-  j["second_half"] = {{"from_s", members.empty() ? 0.0 : members.front().simulated / 2},
+  j["second_half"] = {{"from_s", members.empty() ? 0.0 : members.front().second_half_from},
                       {"peak_force_mn", to_json(e.half_peak)},
                       {"mean_force_mn", to_json(e.half_mean)},
                       {"std_force_mn", to_json(e.half_stdev)}};

@@ -53,7 +53,7 @@ template <class T> void write_summary(const Config& c, const Outcome& o) {
   j["peak_force_mn"] = o.total.peak;
   j["mean_force_mn"] = o.total.mean;
   j["std_force_mn"] = o.total.stdev;
-  j["second_half"] = {{"from_s", o.simulated / 2},
+  j["second_half"] = {{"from_s", o.second_half_from},
                       {"peak_force_mn", o.second_half.peak},
                       {"mean_force_mn", o.second_half.mean},
                       {"std_force_mn", o.second_half.stdev}};

@@ -35,6 +35,7 @@ struct Outcome {
   std::vector<double> px, py, pt;                  ///< [N]
   Stats total;                                     ///< of P_t [MN]
   Stats second_half;                               ///< of P_t [MN] over the record's second half, after the load has built up
+  double second_half_from = 0;                     ///< [s] where that half starts: half the last sample's time
   std::array<Stats, panel_count> line_load{};      ///< [kN/m]
   std::size_t blocks = 0, fine_blocks = 0, bonds = 0, bonds_left = 0, eroded = 0, piled = 0;
   double dt = 0, simulated = 0, wall = 0, dissipated = 0;
@@ -165,7 +166,10 @@ template <class T> void close_outcome(const Rubble<T>& rubble, Outcome& o) {
   o.total = statistics(o.time, mn);
   // a measured event starts with load already on the structure (seed 001 section 5); a run
   // starts from first contact, so the first half of a short record is mostly that build-up
-  if (!mn.empty()) o.second_half = window_statistics<double>(o.time, mn, o.time.back() / 2, o.time.back());
+  if (!mn.empty()) {
+    o.second_half_from = o.time.back() / 2;
+    o.second_half = window_statistics<double>(o.time, mn, o.second_half_from, o.time.back());
+  }
   for (int i = 0; i < panel_count; ++i) {
     std::vector<double> line(o.panel.size());
     for (std::size_t k = 0; k < o.panel.size(); ++k) line[k] = o.panel[k][std::size_t(i)] / panel_width * 1e-3;

@@ -87,7 +87,7 @@ TEST_CASE("an ensemble's figures are the mean and std of its members', which dif
   {
     const nlohmann::json& m = member[0];
     const double from = m["second_half"]["from_s"].get<double>();
-    CHECK(from == Approx(m["simulated_time_s"].get<double>() / 2).epsilon(1e-15));
+    CHECK(from == Approx(m["simulated_time_s"].get<double>() / 2).epsilon(1e-15)); // not interrupted: the last sample ends the run
     std::ifstream csv(dir / "seed_7" / "history.csv");
     std::string line;
     std::getline(csv, line); // header; P_t is the last column

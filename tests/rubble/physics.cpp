@@ -150,29 +150,34 @@ TEST_CASE("a block crushed through piles its ice up beside the wall, above the s
   const T b = T(0.76), R = T(lighthouse_diameter / 2), gap = T(0.05);
   RunOptions<T> opt;
   opt.drift_speed = T(0.25);
-  // two held blocks one above the other (the sheet's two layers) straight ahead of the axis
-  const T hz = b / 2;
+  // three held blocks one above the other (the sheet's three layers) straight ahead of the axis:
+  // the sheet spans [-0.53, 0.23] m, so the lowest block (centre -0.25) is in its lower half and
+  // goes under it, the other two (0, +0.25) go on top, the second one stacked on the first
+  const int layers = 3;
+  const T hz = b / T(layers);
   std::vector<Block<T>> blocks;
-  for (int layer = 0; layer < 2; ++layer) {
-    Block<T> blk{Vec3<T>(T(0), -(R + gap + b / 2), -hz / 2 + T(layer) * hz), Vec3<T>(b / 2, b / 2, hz / 2), hz / 2, true, true};
+  for (int layer = 0; layer < layers; ++layer) {
+    Block<T> blk{Vec3<T>(T(0), -(R + gap + b / 2), T(layer - 1) * hz), Vec3<T>(b / 2, b / 2, hz / 2), hz / 2, true, true};
     blocks.push_back(blk);
   }
   Field<T> f = blocks_field<T>(blocks, b);
-  REQUIRE(f.faces.size() == 1); // bonded to each other across the horizontal face
+  REQUIRE(f.faces.size() == 2); // bonded across the two horizontal faces
   Rubble<T> r(std::move(f), material<T>(), opt);
-  const T mass0 = r.particles().mass[0], mass1 = r.particles().mass[1];
+  std::vector<T> mass;
+  for (std::size_t q = 0; q < 3; ++q) mass.push_back(r.particles().mass[q]);
   const T bottom = -r.field().spec.draft(), top = bottom + b;
-  while (r.time() < T(4.5) && !(r.is_piled(0) && r.is_piled(1))) r.step();
-  // both crushed through together, when the wall had entered them by their extent, as eroded
+  REQUIRE(T(-hz) < (top + bottom) / 2);
+  REQUIRE(T(0) > (top + bottom) / 2);
+  const auto all_piled = [&] { return r.is_piled(0) && r.is_piled(1) && r.is_piled(2); };
+  while (r.time() < T(4.5) && !all_piled()) r.step();
+  // all crushed through together, when the wall had entered them by their extent, as eroded
   // blocks are (the test above), but their ice is kept: loose, unbonded, free, not eroded
-  REQUIRE(r.is_piled(0));
-  REQUIRE(r.is_piled(1));
+  REQUIRE(all_piled());
   CHECK(opt.drift_speed * (r.time() - r.dt()) - gap == Approx(double(b)).margin(1e-3));
   CHECK(r.eroded() == 0);
-  CHECK(r.particles().mass[0] == mass0); // the whole block's ice, no mass lost
-  CHECK(r.particles().mass[1] == mass1);
-  for (std::size_t q = 0; q < 2; ++q) {
+  for (std::size_t q = 0; q < 3; ++q) {
     const Vec3<T> x = r.particles().position[q];
+    CHECK(r.particles().mass[q] == mass[q]); // the whole block's ice, no mass lost
     CHECK(r.particles().blocked[q] == 0);
     // beside the wall on the line through the axis, clear of it by its plan half diagonal
     const T radial = std::hypot(x[0], x[1] - r.structure_y());
@@ -181,13 +186,17 @@ TEST_CASE("a block crushed through piles its ice up beside the wall, above the s
     // one step after the lift it moves with the wall (at rest on the ground), up to one step of
     // gravity and of the water's forces
     CHECK(r.ground_velocity(q).norm() < T(9.81) * r.dt() * T(2));
+    // no two pieces' contact spheres overlap
+    for (std::size_t k = 0; k < q; ++k)
+      CHECK((x - r.particles().position[k]).norm() >= r.particles().radius[q] + r.particles().radius[k]);
   }
-  // the upper layer's ice lies on the sheet's top face, the lower layer's under its bottom face
-  CHECK(r.particles().position[1][2] == Approx(double(top + hz / 2 * T(1.01))).margin(T(1e-6)));
-  CHECK(r.particles().position[0][2] == Approx(double(bottom - hz / 2 * T(1.01))).margin(T(1e-6)));
-  // contact spheres of the two pieces do not overlap
-  CHECK((r.particles().position[1] - r.particles().position[0]).norm() >= r.particles().radius[0] + r.particles().radius[1]);
-  // on the next step their bond is gone, and they are clear of the wall: no panel is loaded
+  // the lowest layer's ice lies under the sheet's bottom face; the middle layer's (piled first,
+  // in block order) on its top face, the top layer's one piece higher, on the middle one's
+  const T step = hz * T(1.01);
+  CHECK(r.particles().position[0][2] == Approx(double(bottom - step / 2)).margin(T(1e-6)));
+  CHECK(r.particles().position[1][2] == Approx(double(top + step / 2)).margin(T(1e-6)));
+  CHECK(r.particles().position[2][2] == Approx(double(top + step / 2 + step)).margin(T(1e-6)));
+  // on the next step their bonds are gone, and they are clear of the wall: no panel is loaded
   r.step();
   CHECK(r.bonds() == 0);
   for (T p : r.panel_forces()) CHECK(p == 0);
