@@ -42,6 +42,7 @@
 #include "icefrac/measure/statistics.hpp"
 #include "icefrac/viscoplastic/integrators.hpp"
 #include "icefrac/viscoplastic/perzyna.hpp"
+#include "icefrac/viscoplastic/mohr_coulomb_return.hpp"
 #include "icefrac/viscoplastic/principal_return.hpp"
 #include "icefrac/yield/mohr_coulomb.hpp"
 #include "icefrac/yield/tension_cutoff.hpp"

@@ -15,7 +15,7 @@
 #include "icefrac/core/invariants.hpp"
 #include "icefrac/core/status.hpp"
 #include "icefrac/core/tensor.hpp"
-#include "icefrac/viscoplastic/principal_return.hpp"
+#include "icefrac/viscoplastic/mohr_coulomb_return.hpp"
 
 #include <cmath>
 #include <limits>
@@ -83,7 +83,7 @@ struct ImplicitReturn {
 
     const T K = el.bulk(), G = el.shear();
     const Mat3<T> De = detail::principal_stiffness(K, G);
-    auto ret = detail::principal_return(y, inel, pr.values, De, eta, tangent != nullptr);
+    auto ret = detail::implicit_principal_return(y, inel, pr.values, De, eta, tangent != nullptr);
     r.work = ret.work;
     if (ret.status == Status::ok && ret.active == 0u) return elastic(); // on the surface to rounding
     if (ret.status == Status::not_converged) {

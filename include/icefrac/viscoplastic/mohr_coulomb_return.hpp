@@ -1,0 +1,186 @@
+#pragma once
+// The return to the sharp Mohr-Coulomb pyramid, alone or with the Rankine cap, by regions
+// (Clausen, Damkilde and Andersen 2006, 2007): which plane, edge line or apex the trial stress
+// returns to follows from sign tests, not from the enumeration of principal_return.hpp. The
+// boundary between the region of a set of planes and that of a larger set is where the set's
+// return reaches the larger set's edge, so the test is the set's own return: its order against
+// the sextant edges (sigma_1 >= sigma_2 >= sigma_3) and the planes outside the set. Starting
+// from the violated main plane (or the sigma_1 cap), each failed test names the planes to add;
+// at most four closed-form solves, then the enumeration takes over (rounding-level ties, flow
+// beyond the apex). A set is accepted by the enumeration's own tests and solved by its own
+// operations, so a return equals the enumeration's bit for bit whenever both find the same set.
+#include "icefrac/core/status.hpp"
+#include "icefrac/core/tensor.hpp"
+#include "icefrac/viscoplastic/principal_return.hpp"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <limits>
+
+namespace icefrac {
+
+struct SharpCorners;
+template <class T, class Corners> class MohrCoulomb;
+template <class Y> class WithTensionCutoff;
+
+namespace detail {
+
+/// Surfaces whose planes are Mohr-Coulomb's (0 the main plane, 1 the triaxial-compression edge
+/// neighbour, 2 the triaxial-extension one), then, with the cap, sigma_1, sigma_2, sigma_3 <= sigma_T.
+template <class Y> inline constexpr bool has_mohr_coulomb_regions = false;
+template <class T> inline constexpr bool has_mohr_coulomb_regions<MohrCoulomb<T, SharpCorners>> = true;
+template <class T> inline constexpr bool has_mohr_coulomb_regions<WithTensionCutoff<MohrCoulomb<T, SharpCorners>>> = true;
+
+/// The planes at a trial point, as return_to_planes computes them.
+template <class T, int n> struct PlaneSet {
+  std::array<Vec3<T>, n> a, Dg; // normals, D times flows
+  std::array<T, n> f, offset;    // f at the trial, offsets [Pa]
+  T tol_f, tol_l;                // return_to_planes's tolerances on f [Pa] and on multipliers
+};
+
+template <class Y, class T> PlaneSet<T, Y::plane_count> plane_set(const Y& y, const Vec3<T>& trial, const Mat3<T>& De) noexcept {
+  constexpr int n = Y::plane_count;
+  PlaneSet<T, n> s;
+  T scale = trial.cwiseAbs().maxCoeff();
+  for (int i = 0; i < n; ++i) {
+    const auto p = yield_traits<Y>::plane(y, i);
+    s.a[i] = p.normal;
+    s.Dg[i] = De * p.flow;
+    s.f[i] = p.normal.dot(trial) - p.offset;
+    s.offset[i] = p.offset;
+    scale = std::max(scale, std::abs(p.offset));
+  }
+  s.tol_f = T(256) * std::numeric_limits<T>::epsilon() * scale;
+  s.tol_l = s.tol_f / De.cwiseAbs().maxCoeff();
+  return s;
+}
+
+/// What one active set's return says: accepted, or which tests failed (for the next region).
+struct PlaneSetTest {
+  bool solved = false, accepted = false;
+  bool above = false, below = false; // sigma_2 > sigma_1, sigma_3 > sigma_2 beyond rounding
+  unsigned outside = 0u;             // planes not in the set that the return violates
+};
+
+/// The return to the planes of `mask` and return_to_planes's tests of it, with its operations.
+template <class Inelastic, class T, int n>
+PlaneSetTest try_plane_set(const PlaneSet<T, n>& s, const Inelastic& inel, T eta, const Vec3<T>& trial, unsigned mask, bool want_Q,
+                           PrincipalReturn<T>& out) noexcept {
+  PlaneSetTest t;
+  ++out.work.active_sets;
+  int idx[max_active_surfaces], k = 0;
+  for (int i = 0; i < n; ++i)
+    if (mask & (1u << i)) idx[k++] = i;
+  Eigen::Matrix<T, 4, 4> A;
+  Eigen::Matrix<T, 4, 2> B;
+  for (int r = 0; r < k; ++r) {
+    for (int c = 0; c < k; ++c) A(r, c) = s.a[idx[r]].dot(s.Dg[idx[c]]);
+    B(r, 0) = s.f[idx[r]];
+    B(r, 1) = T(1);
+  }
+  const Eigen::Matrix<T, 4, 4> A_saved = A;
+  T growth = T(1);
+  if (!small_solve<T, 4, 2>(A, B, k, 2, &growth)) return t;
+  T u = 0, w = 0;
+  for (int r = 0; r < k; ++r) {
+    u += B(r, 0);
+    w += B(r, 1);
+  }
+  if (!(u > T(0)) || !(w > T(0))) return t;
+  t.solved = true;
+  const T phi = solve_overstress(inel, eta, u, w, s.tol_f, out.work.newton_iterations);
+  bool ok = true;
+  Vec3<T> sig = trial;
+  for (int r = 0; r < k; ++r) {
+    const T lam = B(r, 0) - phi * B(r, 1);
+    if (lam < -s.tol_l) ok = false;
+    sig -= lam * s.Dg[idx[r]];
+  }
+  const T tol_order = s.tol_f * growth;
+  t.above = sig[0] < sig[1] - tol_order;
+  t.below = sig[1] < sig[2] - tol_order;
+  for (int i = 0; i < n; ++i)
+    if (!(mask & (1u << i)) && s.a[i].dot(sig) - s.offset[i] > phi + s.tol_f) t.outside |= 1u << i;
+  if (!ok || t.above || t.below || t.outside) return t;
+  t.accepted = true;
+  out.stress = sig;
+  out.overstress = phi;
+  out.active = mask;
+  if (want_Q) {
+    // Q = I - Gm M^-1 As, M = A + kappa 1 1^T, kappa = d phi / d Lambda = eta / Phi'(phi)
+    T kappa = T(0);
+    if (eta > T(0)) {
+      const T d = inel.overstress_derivative(phi);
+      kappa = d > T(0) ? eta / d : eta / std::numeric_limits<T>::epsilon();
+    }
+    Eigen::Matrix<T, 4, 4> M = A_saved;
+    Eigen::Matrix<T, 4, 3> X;
+    for (int r = 0; r < k; ++r) {
+      for (int c = 0; c < k; ++c) M(r, c) += kappa;
+      X.row(r) = s.a[idx[r]].transpose();
+    }
+    if (small_solve<T, 4, 3>(M, X, k, 3)) {
+      Mat3<T> Q = Mat3<T>::Identity();
+      for (int r = 0; r < k; ++r) Q -= s.Dg[idx[r]] * X.row(r);
+      out.Q = Q;
+    }
+  }
+  return t;
+}
+
+/// The next region after a failed set: a return above the sextant's upper edge (sigma_2 >
+/// sigma_1) adds the triaxial-compression edge plane when the main plane is active, else the
+/// sigma_2 cap; below its lower edge, the triaxial-extension plane or the sigma_3 cap; a return
+/// inside the sextant adds every plane it violates. 0 when the set has no successor (a multiplier negative, a singular
+/// set, more than 4 planes, or a set the surface rules out).
+template <class Y> constexpr unsigned next_region(unsigned mask, const PlaneSetTest& t) noexcept {
+  if (!t.solved) return 0u;
+  unsigned next = mask;
+  if (t.above) next |= (mask & 1u) ? 2u : 16u;
+  if (t.below) next |= (mask & 1u) ? 4u : 32u;
+  if (next == mask) next |= t.outside; // outside the sextant the planes' values mean nothing
+  next &= (1u << Y::plane_count) - 1u;
+  if (next == mask || std::popcount(next) > max_active_surfaces || !yield_traits<Y>::plausible_active_set(next)) return 0u;
+  return next;
+}
+
+/// Return to the sharp Mohr-Coulomb pyramid (and cap) by regions; the enumeration as fallback.
+template <class Y, class Inelastic, class T>
+PrincipalReturn<T> return_to_mohr_coulomb(const Y& y, const Inelastic& inel, const Vec3<T>& trial, const Mat3<T>& De, T eta,
+                                          bool want_Q) noexcept {
+  constexpr int n = Y::plane_count;
+  const auto s = plane_set(y, trial, De);
+  PrincipalReturn<T> out;
+  out.stress = trial;
+  if (*std::max_element(s.f.begin(), s.f.end()) <= s.tol_f) return out; // on the surface to rounding: no flow
+  // the first region: the main plane where it is violated, else the sigma_1 cap
+  const bool cap_violated = n > 3 && s.f[3 % n] > s.tol_f;
+  unsigned mask = s.f[0] > s.tol_f ? 1u : (cap_violated ? 8u : 0u);
+  for (int region = 0; region < 4 && mask; ++region) {
+    const PlaneSetTest t = try_plane_set(s, inel, eta, trial, mask, want_Q, out);
+    if (t.accepted) return out;
+    // both violated at the trial and the main plane's return outside the cap: the cap's own
+    // return decides whether the main plane stays active
+    mask = mask == 1u && cap_violated && (t.outside & 8u) ? 8u : next_region<Y>(mask, t);
+  }
+  const int tried = out.work.active_sets, iterations = out.work.newton_iterations;
+  out = return_to_planes(y, inel, trial, De, eta, want_Q);
+  out.work.active_sets += tried;
+  out.work.newton_iterations += iterations;
+  return out;
+}
+
+/// The principal return of ImplicitReturn: by regions for the sharp Mohr-Coulomb surfaces, else
+/// principal_return's enumeration or Newton.
+template <class Y, class Inelastic, class T>
+PrincipalReturn<T> implicit_principal_return(const Y& y, const Inelastic& inel, const Vec3<T>& trial, const Mat3<T>& De, T eta,
+                                             bool want_Q) noexcept {
+  if constexpr (has_mohr_coulomb_regions<Y>)
+    return return_to_mohr_coulomb(y, inel, trial, De, eta, want_Q);
+  else
+    return principal_return(y, inel, trial, De, eta, want_Q);
+}
+
+} // namespace detail
+} // namespace icefrac
