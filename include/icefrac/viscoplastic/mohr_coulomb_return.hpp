@@ -1,14 +1,15 @@
 #pragma once
 // The return to the sharp Mohr-Coulomb pyramid, alone or with the Rankine cap, by regions
-// (Clausen, Damkilde and Andersen 2006, 2007): which plane, edge line or apex the trial stress
-// returns to follows from sign tests, not from the enumeration of principal_return.hpp. The
-// boundary between the region of a set of planes and that of a larger set is where the set's
-// return reaches the larger set's edge, so the test is the set's own return: its order against
-// the sextant edges (sigma_1 >= sigma_2 >= sigma_3) and the planes outside the set. Starting
-// from the violated main plane (or the sigma_1 cap), each failed test names the planes to add;
-// at most four closed-form solves, then the enumeration takes over (rounding-level ties, flow
-// beyond the apex). A set is accepted by the enumeration's own tests and solved by its own
-// operations, so a return equals the enumeration's bit for bit whenever both find the same set.
+// (Clausen, Damkilde and Andersen 2006, 2007): which plane, edge line, apex or cap corner the
+// trial stress returns to follows from sign tests, not from the enumeration of
+// principal_return.hpp. The boundary between the region of a set of planes and that of a larger
+// set is where the set's return reaches the larger set's edge, so the tests are the set's own
+// return: its order against the sextant edges (sigma_1 >= sigma_2 >= sigma_3), the planes outside
+// the set it violates, its multipliers' signs. Starting from the violated main plane (or the
+// sigma_1 cap), each failed test names the plane to add or drop; at most five closed-form solves,
+// then the enumeration takes over (ties at rounding level, flow beyond the apex, a region the
+// tests miss). A set is accepted by the enumeration's own tests and solved by its operations, so
+// the return equals the enumeration's bit for bit whenever both find the same set.
 #include "icefrac/core/status.hpp"
 #include "icefrac/core/tensor.hpp"
 #include "icefrac/viscoplastic/principal_return.hpp"
@@ -16,6 +17,7 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <cmath>
 #include <limits>
 
 namespace icefrac {
@@ -39,17 +41,34 @@ template <class T, int n> struct PlaneSet {
   T tol_f, tol_l;                // return_to_planes's tolerances on f [Pa] and on multipliers
 };
 
+/// The planes at a trial point with return_to_planes's values, bit for bit: its products with the
+/// zero entries of the normals and flows add exact zeros, so they are left out.
 template <class Y, class T> PlaneSet<T, Y::plane_count> plane_set(const Y& y, const Vec3<T>& trial, const Mat3<T>& De) noexcept {
   constexpr int n = Y::plane_count;
   PlaneSet<T, n> s;
-  T scale = trial.cwiseAbs().maxCoeff();
-  for (int i = 0; i < n; ++i) {
-    const auto p = yield_traits<Y>::plane(y, i);
-    s.a[i] = p.normal;
-    s.Dg[i] = De * p.flow;
-    s.f[i] = p.normal.dot(trial) - p.offset;
-    s.offset[i] = p.offset;
-    scale = std::max(scale, std::abs(p.offset));
+  const auto p0 = yield_traits<Y>::plane(y, 0);
+  const T a = p0.normal[0], b = p0.normal[2], ga = p0.flow[0], gb = p0.flow[2], k = p0.offset;
+  const Vec3<T> d0 = De.col(0), d1 = De.col(1), d2 = De.col(2);
+  s.a[0] = Vec3<T>(a, 0, b);
+  s.a[1] = Vec3<T>(0, a, b);
+  s.a[2] = Vec3<T>(a, b, 0);
+  s.Dg[0] = d0 * ga + d2 * gb;
+  s.Dg[1] = d1 * ga + d2 * gb;
+  s.Dg[2] = d0 * ga + d1 * gb;
+  s.f[0] = (a * trial[0] + b * trial[2]) - k;
+  s.f[1] = (a * trial[1] + b * trial[2]) - k;
+  s.f[2] = (a * trial[0] + b * trial[1]) - k;
+  s.offset[0] = s.offset[1] = s.offset[2] = k;
+  T scale = std::max(trial.cwiseAbs().maxCoeff(), std::abs(k));
+  if constexpr (n > 3) {
+    const T cut = yield_traits<Y>::plane(y, 3).offset;
+    for (int i = 0; i < 3; ++i) {
+      s.a[3 + i] = Vec3<T>::Unit(i);
+      s.Dg[3 + i] = De.col(i);
+      s.f[3 + i] = trial[i] - cut;
+      s.offset[3 + i] = cut;
+    }
+    scale = std::max(scale, std::abs(cut));
   }
   s.tol_f = T(256) * std::numeric_limits<T>::epsilon() * scale;
   s.tol_l = s.tol_f / De.cwiseAbs().maxCoeff();
@@ -61,6 +80,8 @@ struct PlaneSetTest {
   bool solved = false, accepted = false;
   bool above = false, below = false; // sigma_2 > sigma_1, sigma_3 > sigma_2 beyond rounding
   unsigned outside = 0u;             // planes not in the set that the return violates
+  int worst = -1;                    // the one it violates most
+  int negative = -1;                 // the plane of the most negative multiplier, if one is
 };
 
 /// The return to the planes of `mask` and return_to_planes's tests of it, with its operations.
@@ -81,7 +102,13 @@ PlaneSetTest try_plane_set(const PlaneSet<T, n>& s, const Inelastic& inel, T eta
   }
   const Eigen::Matrix<T, 4, 4> A_saved = A;
   T growth = T(1);
-  if (!small_solve<T, 4, 2>(A, B, k, 2, &growth)) return t;
+  if (k == 1) { // small_solve's operations for one plane: no pivoting, no elimination
+    if (!(std::abs(A(0, 0)) > T(64) * std::numeric_limits<T>::epsilon() * std::abs(A(0, 0)))) return t;
+    B(0, 0) = B(0, 0) / A(0, 0);
+    B(0, 1) = B(0, 1) / A(0, 0);
+  } else if (!small_solve<T, 4, 2>(A, B, k, 2, &growth)) {
+    return t;
+  }
   T u = 0, w = 0;
   for (int r = 0; r < k; ++r) {
     u += B(r, 0);
@@ -92,16 +119,30 @@ PlaneSetTest try_plane_set(const PlaneSet<T, n>& s, const Inelastic& inel, T eta
   const T phi = solve_overstress(inel, eta, u, w, s.tol_f, out.work.newton_iterations);
   bool ok = true;
   Vec3<T> sig = trial;
+  T most_negative = -s.tol_l;
   for (int r = 0; r < k; ++r) {
     const T lam = B(r, 0) - phi * B(r, 1);
     if (lam < -s.tol_l) ok = false;
+    if (lam < most_negative) {
+      most_negative = lam;
+      t.negative = idx[r];
+    }
     sig -= lam * s.Dg[idx[r]];
   }
   const T tol_order = s.tol_f * growth;
   t.above = sig[0] < sig[1] - tol_order;
   t.below = sig[1] < sig[2] - tol_order;
-  for (int i = 0; i < n; ++i)
-    if (!(mask & (1u << i)) && s.a[i].dot(sig) - s.offset[i] > phi + s.tol_f) t.outside |= 1u << i;
+  T worst = phi + s.tol_f;
+  for (int i = 0; i < n; ++i) {
+    const T fi = s.a[i].dot(sig) - s.offset[i];
+    if (!(mask & (1u << i)) && fi > phi + s.tol_f) {
+      t.outside |= 1u << i;
+      if (fi > worst) {
+        worst = fi;
+        t.worst = i;
+      }
+    }
+  }
   if (!ok || t.above || t.below || t.outside) return t;
   t.accepted = true;
   out.stress = sig;
@@ -132,14 +173,16 @@ PlaneSetTest try_plane_set(const PlaneSet<T, n>& s, const Inelastic& inel, T eta
 /// The next region after a failed set: a return above the sextant's upper edge (sigma_2 >
 /// sigma_1) adds the triaxial-compression edge plane when the main plane is active, else the
 /// sigma_2 cap; below its lower edge, the triaxial-extension plane or the sigma_3 cap; a return
-/// inside the sextant adds every plane it violates. 0 when the set has no successor (a multiplier negative, a singular
-/// set, more than 4 planes, or a set the surface rules out).
+/// inside the sextant adds the plane it violates most, and one inside every plane drops the plane of
+/// its most negative multiplier. 0 when the set has no successor (a singular set, more than 4
+/// planes, or a set the surface rules out).
 template <class Y> constexpr unsigned next_region(unsigned mask, const PlaneSetTest& t) noexcept {
   if (!t.solved) return 0u;
   unsigned next = mask;
   if (t.above) next |= (mask & 1u) ? 2u : 16u;
   if (t.below) next |= (mask & 1u) ? 4u : 32u;
-  if (next == mask) next |= t.outside; // outside the sextant the planes' values mean nothing
+  if (next == mask && t.worst >= 0) next |= 1u << t.worst; // outside the sextant f_i means nothing
+  if (next == mask && t.negative >= 0) next &= ~(1u << t.negative);
   next &= (1u << Y::plane_count) - 1u;
   if (next == mask || std::popcount(next) > max_active_surfaces || !yield_traits<Y>::plausible_active_set(next)) return 0u;
   return next;
@@ -157,12 +200,21 @@ PrincipalReturn<T> return_to_mohr_coulomb(const Y& y, const Inelastic& inel, con
   // the first region: the main plane where it is violated, else the sigma_1 cap
   const bool cap_violated = n > 3 && s.f[3 % n] > s.tol_f;
   unsigned mask = s.f[0] > s.tol_f ? 1u : (cap_violated ? 8u : 0u);
-  for (int region = 0; region < 4 && mask; ++region) {
-    const PlaneSetTest t = try_plane_set(s, inel, eta, trial, mask, want_Q, out);
+  PlaneSetTest main_plane;
+  for (int region = 0; region < 5 && mask; ++region) {
+    PlaneSetTest t = try_plane_set(s, inel, eta, trial, mask, want_Q, out);
     if (t.accepted) return out;
-    // both violated at the trial and the main plane's return outside the cap: the cap's own
-    // return decides whether the main plane stays active
-    mask = mask == 1u && cap_violated && (t.outside & 8u) ? 8u : next_region<Y>(mask, t);
+    if (mask == 1u && cap_violated && (t.outside & 8u)) { // beyond the cap: the cap's own return next
+      main_plane = t;
+      mask = 8u;
+      continue;
+    }
+    // the cap's return violates the main plane: the main plane stays active, go on from its return
+    if (mask == 8u && main_plane.solved && (t.outside & 1u)) {
+      t = main_plane;
+      mask = 1u;
+    }
+    mask = next_region<Y>(mask, t);
   }
   const int tried = out.work.active_sets, iterations = out.work.newton_iterations;
   out = return_to_planes(y, inel, trial, De, eta, want_Q);
