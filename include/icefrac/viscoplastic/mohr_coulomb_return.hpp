@@ -181,8 +181,19 @@ template <class Y> constexpr unsigned next_region(unsigned mask, const PlaneSetT
   unsigned next = mask;
   if (t.above) next |= (mask & 1u) ? 2u : 16u;
   if (t.below) next |= (mask & 1u) ? 4u : 32u;
-  if (next == mask && t.worst >= 0) next |= 1u << t.worst; // outside the sextant f_i means nothing
-  if (next == mask && t.negative >= 0) next &= ~(1u << t.negative);
+  if (next == mask && t.worst >= 0) { // (outside the sextant f_i means nothing)
+    next |= 1u << t.worst;
+    // a tie of the pair it adds to (sigma_2 = sigma_1 on the compression edge meets both caps
+    // at once): the first violated plane the surface allows
+    for (int i = 0; i < Y::plane_count && !yield_traits<Y>::plausible_active_set(next); ++i)
+      if (t.outside & (1u << i)) next = mask | (1u << i);
+  }
+  if (next == mask && t.negative >= 0) {
+    next &= ~(1u << t.negative);
+    // where sigma_1 = sigma_2 = sigma_T on the main plane, the compression edge and the sigma_2 cap
+    // are the same constraint: exchange them rather than drop one the other needs
+    if (!yield_traits<Y>::plausible_active_set(next) && (mask & 8u) && ((mask & 2u) || (mask & 16u))) next = mask ^ 2u ^ 16u;
+  }
   next &= (1u << Y::plane_count) - 1u;
   if (next == mask || std::popcount(next) > max_active_surfaces || !yield_traits<Y>::plausible_active_set(next)) return 0u;
   return next;

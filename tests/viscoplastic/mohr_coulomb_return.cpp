@@ -1,0 +1,102 @@
+// The return to the sharp Mohr-Coulomb pyramid by regions (viscoplastic/mohr_coulomb_return.hpp)
+// against the enumeration of every active set it replaces (return_to_planes), on random trial
+// stresses across phi, psi, the cap and the overstress: the same status, the same stress and
+// tangent block to rounding, and in most trials the same bits.
+#include "support.hpp"
+
+#include <icefrac/elastic/isotropic.hpp>
+#include <icefrac/material.hpp>
+#include <icefrac/viscoplastic/mohr_coulomb_return.hpp>
+#include <icefrac/viscoplastic/perzyna.hpp>
+#include <icefrac/yield/mohr_coulomb.hpp>
+#include <icefrac/yield/tension_cutoff.hpp>
+
+#include <algorithm>
+#include <functional>
+#include <random>
+
+using namespace icefrac;
+using icefrac::test::eps;
+
+namespace {
+struct Tally {
+  int plastic = 0, identical = 0, fallback = 0;
+};
+
+template <class T, class Y, class N> void compare(const Y& y, const N& inel, T eta, std::mt19937_64& rng, Tally& tally) {
+  const auto el = IsotropicElastic<T>::from_young_poisson(T(9.5e9), T(0.3));
+  const Mat3<T> De = detail::principal_stiffness(el.bulk(), el.shear());
+  std::normal_distribution<double> deviator(0.0, 3e6);
+  std::uniform_real_distribution<double> mean(-8e6, 2e6);
+  for (int i = 0; i < 400; ++i) {
+    const double m = mean(rng);
+    Vec3<T> p;
+    for (int k = 0; k < 3; ++k) p[k] = T(m + deviator(rng));
+    std::sort(p.data(), p.data() + 3, std::greater<T>());
+    const auto regions = detail::return_to_mohr_coulomb(y, inel, p, De, eta, true);
+    const auto all = detail::return_to_planes(y, inel, p, De, eta, true);
+    REQUIRE(regions.status == all.status);
+    if (all.active == 0u) {
+      CHECK(regions.active == 0u);
+      continue;
+    }
+    ++tally.plastic;
+    if (regions.work.active_sets > 5) ++tally.fallback;
+    const T size = p.cwiseAbs().maxCoeff() + T(1e6);
+    // two sets can both pass the tests at a tie (an edge that is also a cap corner): the returns
+    // then agree to the tests' rounding, 256 eps of the size amplified by the solve
+    const T tol = std::is_same_v<T, double> ? T(1e-11) : T(1e3) * eps<T>;
+    CHECK((regions.stress - all.stress).norm() <= tol * size);
+    CHECK((regions.Q - all.Q).norm() <= tol * (T(1) + all.Q.norm()));
+    CHECK(std::abs(regions.overstress - all.overstress) <= tol * size);
+    if (regions.stress == all.stress && regions.Q == all.Q && regions.overstress == all.overstress) ++tally.identical;
+  }
+}
+} // namespace
+
+TEMPLATE_TEST_CASE("the return by regions equals the enumeration of active sets", "[return][regions]", float, double) {
+  using T = TestType;
+  std::mt19937_64 rng(17);
+  Tally tally;
+  for (double phi_deg : {1e-6, 10.0, 30.0, 60.0, 89.0})
+    for (double psi_share : {1.0, 0.5, 0.0}) {
+      const MohrCoulomb<T> mc(T(0.5e6), deg(T(phi_deg)), deg(T(phi_deg * psi_share)));
+      const auto capped = WithTensionCutoff(mc, std::min(T(0.6e6), T(0.5) * mc.apex_mean_stress()));
+      for (T eta : {T(0), T(1e-3), T(1e3)}) { // rate-independent, Perzyna's gamma dt = 1e3 and 1e-3 1/Pa
+        compare<T>(mc, Perzyna(mc, T(1e-7)), eta, rng, tally);
+        compare<T>(capped, Perzyna(capped, T(1e-7)), eta, rng, tally);
+      }
+    }
+  // a power law: the overstress by Newton, the same in both
+  const MohrCoulomb<T> mc(T(0.5e6), deg(T(30)));
+  compare<T>(mc, Perzyna(mc, T(1e-7), NormalizedPowerLaw<T>(T(1e6), T(3))), T(1e-3), rng, tally);
+  CHECK(tally.plastic > 20000);
+  if constexpr (std::is_same_v<T, double>) CHECK(tally.identical >= 0.99 * tally.plastic);
+  WARN("regions: " << tally.plastic << " returns, " << tally.identical << " bit-identical, " << tally.fallback
+                    << " left to the enumeration");
+}
+
+TEST_CASE("the mixed batch's sharp returns take at most five regions, bit for bit the enumeration's", "[return][regions]") {
+  // ice with the cap, as bench/mc_batch.hpp: the trial stresses of its plastic points
+  using T = double;
+  const auto el = IsotropicElastic<T>::from_young_poisson(T(9.5e9), T(0.3));
+  const auto y = WithTensionCutoff(MohrCoulomb<T>(T(0.5e6), deg(T(30))), T(0.6e6));
+  const Perzyna inel(y, T(1e-7));
+  const T eta = inel.eta(T(1e-3));
+  const Mat3<T> De = detail::principal_stiffness(el.bulk(), el.shear());
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-3e6, 3e6);
+  int plastic = 0;
+  for (int i = 0; i < 2000; ++i) {
+    Vec3<T> p(T(u(rng)), T(u(rng)), T(u(rng)));
+    std::sort(p.data(), p.data() + 3, std::greater<T>());
+    const auto regions = detail::return_to_mohr_coulomb(y, inel, p, De, eta, true);
+    const auto all = detail::return_to_planes(y, inel, p, De, eta, true);
+    if (all.active == 0u) continue;
+    ++plastic;
+    CHECK(regions.work.active_sets <= 5);
+    CHECK(regions.stress == all.stress);
+    CHECK(regions.Q == all.Q);
+  }
+  CHECK(plastic > 1000);
+}
