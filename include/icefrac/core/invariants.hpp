@@ -16,19 +16,26 @@ namespace icefrac {
 
 template <class T> T I1(const Sym6<T>& m) noexcept { return trace(m); }
 
+namespace detail {
+// J2 and J3 of the Mandel components m[0..5], T a scalar or a SIMD vector of E (the lanes of
+// material/batch.hpp), with the same operations for both.
+template <class T, class E = T, class M> T j2_of(const M& m) noexcept {
+  const T a = m[0] - m[1], b = m[1] - m[2], c = m[2] - m[0];
+  return (a * a + b * b + c * c) / T(E(6)) + (m[3] * m[3] + m[4] * m[4] + m[5] * m[5]) / T(E(2));
+}
+template <class T, class E = T, class M> T j3_of(const M& m) noexcept {
+  const T p = (m[0] + m[1] + m[2]) / T(E(3)); // the deviator's normal part, as deviator()
+  const T s0 = m[0] - p, s1 = m[1] - p, s2 = m[2] - p;
+  return s0 * s1 * s2 + m[3] * m[4] * m[5] * T(inv_sqrt2<E>) - (s0 * m[3] * m[3] + s1 * m[4] * m[4] + s2 * m[5] * m[5]) / T(E(2));
+}
+} // namespace detail
+
 /// J2 = s:s / 2, written with differences of normal components so that a large mean stress
 /// does not cancel away the deviator.
-template <class T> T J2(const Sym6<T>& m) noexcept {
-  const T a = m[0] - m[1], b = m[1] - m[2], c = m[2] - m[0];
-  return (a * a + b * b + c * c) / T(6) + (m[3] * m[3] + m[4] * m[4] + m[5] * m[5]) / T(2);
-}
+template <class T> T J2(const Sym6<T>& m) noexcept { return detail::j2_of<T>(m); }
 
 /// J3 = det(s) of the deviator, with Mandel shears (s_yz = m3 / sqrt 2, ...).
-template <class T> T J3(const Sym6<T>& m) noexcept {
-  const Sym6<T> s = deviator(m);
-  return s[0] * s[1] * s[2] + s[3] * s[4] * s[5] * inv_sqrt2<T> -
-         (s[0] * s[3] * s[3] + s[1] * s[4] * s[4] + s[2] * s[5] * s[5]) / T(2);
-}
+template <class T> T J3(const Sym6<T>& m) noexcept { return detail::j3_of<T>(m); }
 
 /// sin(3 theta) from J2 and J3, clamped to [-1, 1]; 0 on the hydrostatic axis (J2 = 0), where
 /// the Lode angle is undefined and icefrac, like MOOSE, takes theta = 0.
@@ -134,6 +141,21 @@ template <class T, class E = T> T isolated_root(T x) noexcept {
 /// cancellation in 1 - y^2 would cost up to sqrt(eps) at the corners.
 template <class T> inline constexpr T separated_pair = T(1) / T(256);
 
+/// The trigonometric closed form at J2 > 0 and J3 of a deviator scaled by its largest component:
+/// sqrt(J2), the isolated root's magnitude mu (sigma_3 = -mu when J3 <= 0, else sigma_1 = mu)
+/// and sin^2 a of the distance to the Lode corner (the pair -mu/2 +- sqrt(J2 sin^2 a) is accurate
+/// where sin^2 a >= separated_pair). T a scalar or a SIMD vector of E, the same operations.
+template <class T, class E = T> struct TrigRoots {
+  T sq, mu, sin2a;
+};
+template <class T, class E = T> TrigRoots<T, E> trig_roots(const T& j2, const T& j3) noexcept {
+  using std::abs, std::min, std::sqrt;
+  const T sq = sqrt(j2);
+  const T x = min(T(E(1.5) * std::sqrt(E(3))) * abs(j3) / (j2 * sq), T(E(1))); // |sin 3 theta|
+  const T y = isolated_root<T, E>(x);
+  return {sq, T(E(2) / std::sqrt(E(3))) * sq * y, (T(E(1)) - y) * (T(E(1)) + y)};
+}
+
 /// Closed-form eigen-decomposition of a symmetric 3x3 with deflation. The eigenvalue isolated
 /// from the other two (sigma_3 when J3 <= 0, i.e. theta >= 0; sigma_1 otherwise) is the largest
 /// root in magnitude of the deviator's characteristic cubic mu^3 - J2 mu - |J3| = 0, a simple
@@ -157,12 +179,8 @@ template <class T, bool with_directions> void principal_closed_form(const Sym6<T
     return;
   }
   const bool isolated_is_min = j3 <= T(0);
-  const T sq = std::sqrt(j2);
-  const T x = std::min(T(1.5) * std::sqrt(T(3)) * std::abs(j3) / (j2 * sq), T(1)); // |sin 3 theta|
-  const T y = isolated_root(x);
-  const T mu = T(2) / std::sqrt(T(3)) * sq * y;
+  const auto [sq, mu, sin2a] = trig_roots(j2, j3);
   if constexpr (!with_directions) {
-    const T sin2a = (T(1) - y) * (T(1) + y);
     if (sin2a >= separated_pair<T>) {
       const T half_gap = sq * std::sqrt(sin2a);
       if (isolated_is_min)

@@ -131,44 +131,45 @@ template <class T> void store_tangent(T* t, std::size_t n, const Mat6<T>& m) noe
     for (int c = 0; c < 6; ++c, t += n) *t = m(r, c);
 }
 
-/// batch_elastic's lanes near the surface: F <= -tol from the closed-form principal values.
+/// batch_elastic's lanes near the surface: F <= -tol from the closed-form principal values, by
+/// principal_values' own code on the lanes (core/invariants.hpp: j2_of, j3_of, trig_roots on the
+/// deviator scaled by its largest component). Lanes where principal_values takes another branch
+/// (the pair near a Lode corner, a deviator below the smallest normal number or one rebuilt from
+/// differences) are left to the scalar update unless the cone decides them.
 template <class V, int N>
 [[gnu::noinline]] typename V::mask_type near_elastic(const BatchPlanes<V, N>& planes, const V (&trial)[6], const V& mean, const V& tol,
                                                      const typename V::mask_type& near) noexcept {
   using T = typename V::value_type;
   using Mask = typename V::mask_type;
   using P = BatchPlanes<V, N>;
-  V s[6] = {trial[0] - mean, trial[1] - mean, trial[2] - mean, trial[3], trial[4], trial[5]};
-  // invariants of the deviator scaled by its largest component
+  const V p = (trial[0] + trial[1] + trial[2]) / V(T(3)); // trace / 3, as deviator()
+  V s[6] = {trial[0] - p, trial[1] - p, trial[2] - p, trial[3], trial[4], trial[5]};
   V scale = stdx::abs(s[0]);
   for (int k = 1; k < 6; ++k) scale = stdx::max(scale, stdx::abs(s[k]));
-  const Mask has_dev = scale > V(0);
+  const Mask traceless = !(stdx::abs(s[0] + s[1] + s[2]) > V(T(0.5)) * scale);
+  const Mask scalable = scale >= V(std::numeric_limits<T>::min());
   const V inv_scale = V(T(1)) / stdx::max(scale, V(std::numeric_limits<T>::min()));
   for (int k = 0; k < 6; ++k) s[k] *= inv_scale;
-  const V sa = s[0] - s[1], sb = s[1] - s[2], sc = s[2] - s[0];
-  const V j2s = (sa * sa + sb * sb + sc * sc) / V(T(6)) + (s[3] * s[3] + s[4] * s[4] + s[5] * s[5]) / V(T(2));
+  const V j2 = j2_of<V, T>(s);
   // the cone again, from the scaled J2 (tiny and hydrostatic lanes)
-  const V bound = P::max_cone(planes.outer, planes.outer_count, mean, stdx::sqrt(j2s) * scale);
+  const V bound = P::max_cone(planes.outer, planes.outer_count, mean, stdx::sqrt(j2) * scale);
   Mask decided = near && bound <= -tol;
-  const V j3 = s[0] * s[1] * s[2] + s[3] * s[4] * s[5] * V(inv_sqrt2<T>) - (s[0] * s[3] * s[3] + s[1] * s[4] * s[4] + s[2] * s[5] * s[5]) / V(T(2));
-  const V sqs = stdx::sqrt(stdx::max(j2s, V(std::numeric_limits<T>::min())));
-  const V x = stdx::min(V(T(1.5) * std::sqrt(T(3))) * stdx::abs(j3) / (j2s * sqs), V(T(1)));
-  const V y = isolated_root<V, T>(x);
-  const V mu = V(T(2) / std::sqrt(T(3))) * sqs * y;
-  const V sin2a = (V(T(1)) - y) * (V(T(1)) + y);
-  const V half_gap = sqs * stdx::sqrt(stdx::max(sin2a, V(T(0))));
+  const V j3 = j3_of<V, T>(s);
+  const Mask has_dev = scale > V(T(0)) && j2 > V(T(0));
+  const auto r = trig_roots<V, T>(stdx::max(j2, V(std::numeric_limits<T>::min())), j3);
+  const V half_gap = r.sq * stdx::sqrt(stdx::max(r.sin2a, V(T(0))));
   const Mask iso_min = j3 <= V(T(0));
-  V p0 = V(T(0.5)) * mu + half_gap, p1 = V(T(0.5)) * mu - half_gap, p2 = -mu;
-  stdx::where(!iso_min, p0) = mu;
-  stdx::where(!iso_min, p1) = half_gap - V(T(0.5)) * mu;
-  stdx::where(!iso_min, p2) = -V(T(0.5)) * mu - half_gap;
-  p0 = p0 * scale + mean;
-  p1 = p1 * scale + mean;
-  p2 = p2 * scale + mean;
+  V p0 = V(T(0.5)) * r.mu + half_gap, p1 = V(T(0.5)) * r.mu - half_gap, p2 = -r.mu;
+  stdx::where(!iso_min, p0) = r.mu;
+  stdx::where(!iso_min, p1) = half_gap - V(T(0.5)) * r.mu;
+  stdx::where(!iso_min, p2) = -V(T(0.5)) * r.mu - half_gap;
+  p0 = p0 * scale + p;
+  p1 = p1 * scale + p;
+  p2 = p2 * scale + p;
   V F = V(-std::numeric_limits<T>::infinity());
-  for (int p = 0; p < N; ++p)
-    F = stdx::max(F, planes.normal[p][0] * p0 + planes.normal[p][1] * p1 + planes.normal[p][2] * p2 - planes.offset[p]);
-  const Mask closed_form = has_dev && sin2a >= V(separated_pair<T>);
+  for (int i = 0; i < N; ++i)
+    F = stdx::max(F, planes.normal[i][0] * p0 + planes.normal[i][1] * p1 + planes.normal[i][2] * p2 - planes.offset[i]);
+  const Mask closed_form = has_dev && traceless && scalable && r.sin2a >= V(separated_pair<T>);
   decided = decided || (near && closed_form && F <= -tol);
   return decided;
 }
