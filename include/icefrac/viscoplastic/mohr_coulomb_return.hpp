@@ -91,8 +91,7 @@ PlaneSetTest try_plane_set(const PlaneSet<T, n>& s, const Inelastic& inel, T eta
   PlaneSetTest t;
   ++out.work.active_sets;
   int idx[max_active_surfaces], k = 0;
-  for (int i = 0; i < n; ++i)
-    if (mask & (1u << i)) idx[k++] = i;
+  for (unsigned m = mask; m != 0u; m &= m - 1u) idx[k++] = std::countr_zero(m);
   Eigen::Matrix<T, 4, 4> A;
   Eigen::Matrix<T, 4, 2> B;
   for (int r = 0; r < k; ++r) {
@@ -100,7 +99,10 @@ PlaneSetTest try_plane_set(const PlaneSet<T, n>& s, const Inelastic& inel, T eta
     B(r, 0) = s.f[idx[r]];
     B(r, 1) = T(1);
   }
-  const Eigen::Matrix<T, 4, 4> A_saved = A;
+  Eigen::Matrix<T, 4, 4> A_saved; // (the leading k x k block is all that is read)
+  if (want_Q)
+    for (int r = 0; r < k; ++r)
+      for (int c = 0; c < k; ++c) A_saved(r, c) = A(r, c);
   T growth = T(1);
   if (k == 1) { // small_solve's operations for one plane: no pivoting, no elimination
     if (!(std::abs(A(0, 0)) > T(64) * std::numeric_limits<T>::epsilon() * std::abs(A(0, 0)))) return t;
@@ -132,13 +134,20 @@ PlaneSetTest try_plane_set(const PlaneSet<T, n>& s, const Inelastic& inel, T eta
   const T tol_order = s.tol_f * growth;
   t.above = sig[0] < sig[1] - tol_order;
   t.below = sig[1] < sig[2] - tol_order;
+  // the planes at sig, from their nonzero entries (the zeros' products add exact zeros)
+  const T a = s.a[0][0], b = s.a[0][2];
+  std::array<T, n> fs;
+  fs[0] = (a * sig[0] + b * sig[2]) - s.offset[0];
+  fs[1] = (a * sig[1] + b * sig[2]) - s.offset[1];
+  fs[2] = (a * sig[0] + b * sig[1]) - s.offset[2];
+  for (int i = 3; i < n; ++i) fs[i] = sig[i - 3] - s.offset[i];
   T worst = phi + s.tol_f;
-  for (int i = 0; i < n; ++i) {
-    const T fi = s.a[i].dot(sig) - s.offset[i];
-    if (!(mask & (1u << i)) && fi > phi + s.tol_f) {
+  for (unsigned m = ~mask & ((1u << n) - 1u); m != 0u; m &= m - 1u) {
+    const int i = std::countr_zero(m);
+    if (fs[i] > phi + s.tol_f) {
       t.outside |= 1u << i;
-      if (fi > worst) {
-        worst = fi;
+      if (fs[i] > worst) {
+        worst = fs[i];
         t.worst = i;
       }
     }
@@ -155,10 +164,10 @@ PlaneSetTest try_plane_set(const PlaneSet<T, n>& s, const Inelastic& inel, T eta
       const T d = inel.overstress_derivative(phi);
       kappa = d > T(0) ? eta / d : eta / std::numeric_limits<T>::epsilon();
     }
-    Eigen::Matrix<T, 4, 4> M = A_saved;
+    Eigen::Matrix<T, 4, 4> M;
     Eigen::Matrix<T, 4, 3> X;
     for (int r = 0; r < k; ++r) {
-      for (int c = 0; c < k; ++c) M(r, c) += kappa;
+      for (int c = 0; c < k; ++c) M(r, c) = A_saved(r, c) + kappa;
       X.row(r) = s.a[idx[r]].transpose();
     }
     if (small_solve<T, 4, 3>(M, X, k, 3)) {
