@@ -43,5 +43,7 @@
 #include "icefrac/viscoplastic/integrators.hpp"
 #include "icefrac/viscoplastic/perzyna.hpp"
 #include "icefrac/viscoplastic/principal_return.hpp"
+#include "icefrac/yield/hardening_curve.hpp"
 #include "icefrac/yield/mohr_coulomb.hpp"
+#include "icefrac/yield/softening_mohr_coulomb.hpp"
 #include "icefrac/yield/tension_cutoff.hpp"

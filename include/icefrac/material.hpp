@@ -23,7 +23,11 @@ template <class Elastic, class Inelastic, class Scheme> class Material {
 public:
   using scalar_type = typename Elastic::scalar_type;
   using T = scalar_type;
-  using State = MaterialState<T>;
+  /// the yield surface's internal variables (0 for a perfectly plastic one)
+  static constexpr int internal_count = hardening_traits<typename Inelastic::yield_type>::internal_count;
+  using State = MaterialState<T, internal_count>;
+  using Result = UpdateResult<T, internal_count>;
+  using ResultWithTangent = UpdateResultWithTangent<T, internal_count>;
   static_assert(ElasticLaw<Elastic>, "Material: Elastic must model ElasticLaw (concepts/material.hpp)");
   static_assert(InelasticLaw<Inelastic>, "Material: Inelastic must model InelasticLaw (Perzyna, RateIndependent)");
   static_assert(std::is_same_v<typename Inelastic::scalar_type, T>, "Material: one scalar type");
@@ -35,21 +39,27 @@ public:
       : elastic_(elastic), inelastic_(inelastic), integrator_(integrator) {}
 
   /// strain_increment [-] over dt [s] >= 0.
-  UpdateResult<T> update(const State& s, const Sym6<T>& strain_increment, T dt) const noexcept {
-    UpdateResult<T> r = integrator_.integrate(elastic_, inelastic_, s, strain_increment, dt, static_cast<Mat6<T>*>(nullptr));
+  Result update(const State& s, const Sym6<T>& strain_increment, T dt) const noexcept {
+    Result r = integrator_.integrate(elastic_, inelastic_, s, strain_increment, dt, static_cast<Mat6<T>*>(nullptr));
     refuse_non_finite(s, r, true);
     return r;
   }
-  UpdateResultWithTangent<T> update_with_tangent(const State& s, const Sym6<T>& strain_increment, T dt) const noexcept {
-    UpdateResultWithTangent<T> r;
-    static_cast<UpdateResult<T>&>(r) = integrator_.integrate(elastic_, inelastic_, s, strain_increment, dt, &r.tangent);
+  ResultWithTangent update_with_tangent(const State& s, const Sym6<T>& strain_increment, T dt) const noexcept {
+    ResultWithTangent r;
+    static_cast<Result&>(r) = integrator_.integrate(elastic_, inelastic_, s, strain_increment, dt, &r.tangent);
     const T tangent_sum = r.tangent.sum(); // NaN or Inf anywhere reaches it: one pass, no early-exit scan
     refuse_non_finite(s, r, tangent_sum - tangent_sum == T(0));
     if (!succeeded(r.status)) r.tangent = elastic_.stiffness();
     return r;
   }
-  /// F at a stress [Pa] (> 0: viscoplastic flow).
-  T yield_value(const Sym6<T>& stress) const noexcept { return inelastic_.yield().value(stress); }
+  /// F at a stress [Pa] (> 0: viscoplastic flow), for a surface without internal variables.
+  T yield_value(const Sym6<T>& stress) const noexcept
+    requires(internal_count == 0)
+  {
+    return inelastic_.yield().value(stress);
+  }
+  /// F at a state's stress and internal variables [Pa].
+  T yield_value(const State& s) const noexcept { return surface_at(inelastic_.yield(), s.internal).value(s.stress); }
 
   const Elastic& elastic() const noexcept { return elastic_; }
   const Inelastic& inelastic() const noexcept { return inelastic_; }
@@ -59,11 +69,12 @@ private:
   /// The output check every update ends with: finite inputs can still overflow on the way (a huge
   /// increment, a plastic strain near T's max), and a step taken must never hand back NaN or Inf.
   /// Such a step is refused: the input state, Status::out_of_range.
-  static void refuse_non_finite(const State& s, UpdateResult<T>& r, bool tangent_finite) noexcept {
+  static void refuse_non_finite(const State& s, Result& r, bool tangent_finite) noexcept {
     if (!succeeded(r.status)) return;
-    const T sum = r.state.stress.sum() + r.state.plastic_strain.sum() + r.state.equivalent_plastic_strain + r.dissipation;
+    T sum = r.state.stress.sum() + r.state.plastic_strain.sum() + r.state.equivalent_plastic_strain + r.dissipation;
+    if constexpr (internal_count > 0) sum += r.state.internal.sum();
     if (sum - sum == T(0) && tangent_finite) return; // NaN or Inf anywhere reaches the sum
-    r = UpdateResult<T>{};
+    r = Result{};
     r.state = s;
     r.status = Status::out_of_range;
   }

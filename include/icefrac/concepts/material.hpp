@@ -57,6 +57,31 @@
 // to check sigma_T, and states +inf for a surface with none, such as von Mises):
 //   y.apex_mean_stress()          T            [Pa]
 //
+// HardeningSurface<H>: a surface that hardens or softens with N internal variables q
+// (InternalVariables<T, N>, carried in MaterialState<T, N>::internal; SofteningMohrCoulomb):
+//   H::scalar_type                T
+//   H::internal_count             int          N >= 1
+//   H::frozen_type                             the surface at fixed q: a YieldSurface (a
+//                                              PrincipalYieldSurface for ImplicitReturn)
+//   h.at(q)                       frozen_type  F(., q)
+//   h.evolve(q, d)                InternalEvolution<T, N>  q_{n+1} - q_n for a plastic strain
+//                                              increment d (Sym6), with its derivatives by d and
+//                                              by q; isotropic in d (a function of its principal
+//                                              values), evaluated at q_{n+1} (backward Euler)
+//   h.value_derivative(s, q)      InternalVariables<T, N>  dF/dq at a stress
+//  for ImplicitReturn (PrincipalHardeningSurface<H>):
+//   h.part_derivatives(p, q)      Eigen::Matrix<T, parts, N>  d f_part / dq at sorted principal
+//                                              stresses, the parts in the return's order (the
+//                                              smooth part, then the planes)
+//  q moves the surface but does not turn the flow: dG/dsigma must not depend on q (cohesion
+//  hardening; a friction angle that changes with q would need the flow's derivative too).
+//  Every surface goes through hardening_traits<Y>: internal_count 0 and at(q) = the surface
+//  itself for a perfectly plastic one, so one integrator serves both.
+//
+// HardeningCurve<C>                           (LinearHardening, ExponentialHardening, TabulatedHardening)
+//   C::scalar_type                T
+//   c.value(kappa), c.derivative(kappa)  T     a strength [Pa] and its slope [Pa] against kappa [-]
+//
 // FlowFunction<P>                             (LinearOverstress, NormalizedPowerLaw)
 //   P::scalar_type                T
 //   phi(F), phi.derivative(F)     T            Phi(F) [Pa] increasing, Phi(0) = 0; dPhi/dF [-]
@@ -73,7 +98,8 @@
 //   n.rate(F)                     T            gamma <Phi(F)> [1/s]
 //
 // Integrator<I, E, N>                         (ImplicitReturn, ExplicitEuler)
-//   i.integrate(e, n, state, x, dt, C)  UpdateResult<T>  one step from MaterialState<T> state;
+//   i.integrate(e, n, state, x, dt, C)  UpdateResult<T, N>  one step from MaterialState<T, N>
+//                                       state (N = hardening_traits<yield_type>::internal_count);
 //                                       C: Mat6<T>* (nullptr, or where the tangent goes)
 //   an integrator states what it needs of N in integrate's constraint, so that Material<E, N, I>
 //   is refused where it is named: ImplicitReturn needs N::yield_type to model
@@ -84,6 +110,7 @@
 #include <algorithm>
 #include <concepts>
 #include <limits>
+#include <type_traits>
 
 namespace icefrac {
 
@@ -153,6 +180,73 @@ template <class Y>
 concept ApexSurface = PrincipalYieldSurface<Y> && requires(const Y& y) {
   { y.apex_mean_stress() } noexcept -> std::convertible_to<typename Y::scalar_type>;
 };
+
+/// What HardeningSurface::evolve returns: the increment of q and its derivatives.
+template <class T, int N> struct InternalEvolution {
+  InternalVariables<T, N> increment;   ///< q_{n+1} - q_n [unit of q]
+  Eigen::Matrix<T, N, 6> by_strain;    ///< d increment / d (plastic strain increment), Mandel [-]
+  Eigen::Matrix<T, N, N> by_internal;  ///< d increment / d q_{n+1} [-]
+};
+
+template <class H>
+concept HardeningSurface = requires {
+  typename H::scalar_type;
+  typename H::frozen_type;
+  { H::internal_count } -> std::convertible_to<int>;
+} && (H::internal_count >= 1) && YieldSurface<typename H::frozen_type> &&
+    std::same_as<typename H::frozen_type::scalar_type, typename H::scalar_type> &&
+    requires(const H& h, const InternalVariables<typename H::scalar_type, H::internal_count>& q,
+             const Sym6<typename H::scalar_type>& s) {
+      { h.at(q) } noexcept -> std::same_as<typename H::frozen_type>;
+      { h.evolve(q, s) } noexcept -> std::same_as<InternalEvolution<typename H::scalar_type, H::internal_count>>;
+      { h.value_derivative(s, q) } noexcept -> std::same_as<InternalVariables<typename H::scalar_type, H::internal_count>>;
+    };
+
+namespace detail {
+template <class Y> constexpr int part_count() noexcept { return int(Y::has_smooth_part) + Y::plane_count; }
+} // namespace detail
+
+template <class H>
+concept PrincipalHardeningSurface = HardeningSurface<H> && PrincipalYieldSurface<typename H::frozen_type> &&
+    requires(const H& h, const Vec3<typename H::scalar_type>& p,
+             const InternalVariables<typename H::scalar_type, H::internal_count>& q) {
+      { h.part_derivatives(p, q) } noexcept
+          -> std::same_as<Eigen::Matrix<typename H::scalar_type, detail::part_count<typename H::frozen_type>(),
+                                        H::internal_count>>;
+    };
+
+/// A yield surface with or without internal variables, as the integrators see it: q's count,
+/// and the perfectly plastic surface at q (the surface itself when it has none).
+template <class Y> struct hardening_traits {
+  static constexpr bool hardens = HardeningSurface<Y>;
+  static constexpr int internal_count = [] {
+    if constexpr (HardeningSurface<Y>) return int(Y::internal_count);
+    else return 0;
+  }();
+  using frozen_type = typename decltype([] {
+    if constexpr (HardeningSurface<Y>) return std::type_identity<typename Y::frozen_type>{};
+    else return std::type_identity<Y>{};
+  }())::type;
+};
+
+/// The perfectly plastic surface at q: the surface itself when it has no internal variables.
+template <class Y, class Q> decltype(auto) surface_at(const Y& y, const Q& q) noexcept {
+  if constexpr (HardeningSurface<Y>) return y.at(q);
+  else return (y); // a reference, no copy
+}
+
+/// A strength [Pa] as a function of an internal variable kappa (LinearHardening,
+/// ExponentialHardening, TabulatedHardening): c.value(kappa) and c.derivative(kappa) = dc/dkappa.
+template <class C>
+concept HardeningCurve = requires(const C& c, typename C::scalar_type kappa) {
+  typename C::scalar_type;
+  { c.value(kappa) } noexcept -> std::convertible_to<typename C::scalar_type>;
+  { c.derivative(kappa) } noexcept -> std::convertible_to<typename C::scalar_type>;
+};
+
+/// A yield surface or a hardening one: what an InelasticLaw may hold.
+template <class Y>
+concept AnyYieldSurface = YieldSurface<Y> || HardeningSurface<Y>;
 
 /// The optional members of a yield surface, with their defaults (see the table above). Every
 /// policy calls these, never the member directly; a user may also specialise this class for a
@@ -235,7 +329,7 @@ concept InelasticLaw = requires(const N& n, typename N::scalar_type t) {
   { n.eta(t) } noexcept -> std::convertible_to<typename N::scalar_type>;
   { n.overstress(t) } noexcept -> std::convertible_to<typename N::scalar_type>;
   { n.overstress_derivative(t) } noexcept -> std::convertible_to<typename N::scalar_type>;
-} && YieldSurface<typename N::yield_type>;
+} && AnyYieldSurface<typename N::yield_type>;
 
 template <class N>
 concept ViscoplasticLaw = InelasticLaw<N> && !N::rate_independent && requires(const N& n, typename N::scalar_type F) {
@@ -245,9 +339,11 @@ concept ViscoplasticLaw = InelasticLaw<N> && !N::rate_independent && requires(co
 
 template <class I, class E, class N>
 concept Integrator = ElasticLaw<E> && InelasticLaw<N> &&
-    requires(const I& i, const E& e, const N& n, const MaterialState<typename E::scalar_type>& s,
+    requires(const I& i, const E& e, const N& n,
+             const MaterialState<typename E::scalar_type, hardening_traits<typename N::yield_type>::internal_count>& s,
              const Sym6<typename E::scalar_type>& x, typename E::scalar_type dt, Mat6<typename E::scalar_type>* C) {
-      { i.integrate(e, n, s, x, dt, C) } noexcept -> std::same_as<UpdateResult<typename E::scalar_type>>;
+      { i.integrate(e, n, s, x, dt, C) } noexcept
+          -> std::same_as<UpdateResult<typename E::scalar_type, hardening_traits<typename N::yield_type>::internal_count>>;
     };
 
 } // namespace icefrac

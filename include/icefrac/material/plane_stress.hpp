@@ -30,7 +30,7 @@
 
 namespace icefrac {
 
-template <class T> struct PlaneStressResult : UpdateResultWithTangent<T> {
+template <class T, int N = 0> struct PlaneStressResult : UpdateResultWithTangent<T, N> {
   T strain_zz = T(0);  ///< the out-of-plane strain increment found [-]
   int newton = 0;      ///< material updates the solve took (>= 1)
 };
@@ -39,7 +39,9 @@ template <TangentMaterial M> class PlaneStress {
 public:
   using scalar_type = typename M::scalar_type;
   using T = scalar_type;
-  using State = MaterialState<T>;
+  using State = typename M::State;
+  static constexpr int internal_count = State::internal_count;
+  using Result = PlaneStressResult<T, internal_count>;
 
   /// max_iterations >= 1 material updates per step; tolerance [-] in (0, 1): |sigma_zz| <=
   /// tolerance * (the largest stress component, before or after the step) counts as zero.
@@ -51,8 +53,8 @@ public:
 
   /// One plane-stress step: `strain_increment`'s zz entry is ignored (it is the unknown);
   /// dt [s] >= 0. The input state should itself have sigma_zz = 0.
-  PlaneStressResult<T> update(const State& s, const Sym6<T>& strain_increment, T dt) const noexcept {
-    PlaneStressResult<T> out;
+  Result update(const State& s, const Sym6<T>& strain_increment, T dt) const noexcept {
+    Result out;
     out.state = s;
     if (!detail::finite_input(s, strain_increment, dt)) {
       out.status = Status::non_finite_input;
@@ -63,7 +65,7 @@ public:
     const T scale0 = s.stress.cwiseAbs().maxCoeff();
     UpdateWork total{};
     for (int k = 0; k < max_iterations_; ++k) {
-      const UpdateResultWithTangent<T> r = material_.update_with_tangent(s, de, dt);
+      const UpdateResultWithTangent<T, internal_count> r = material_.update_with_tangent(s, de, dt);
       total.active_sets += r.work.active_sets;
       total.newton_iterations += r.work.newton_iterations;
       total.substeps += r.work.substeps;
@@ -82,7 +84,7 @@ public:
           out.newton = k + 1;
           return out;
         }
-        static_cast<UpdateResultWithTangent<T>&>(out) = r;
+        static_cast<UpdateResultWithTangent<T, internal_count>&>(out) = r;
         out.tangent = tangent;
         out.state.stress[2] = T(0); // the rounding residual, removed
         out.strain_zz = de[2];

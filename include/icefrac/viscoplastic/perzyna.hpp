@@ -50,7 +50,7 @@ public:
   using yield_type = Y;
   using flow_type = Flow;
   static constexpr bool rate_independent = false;
-  static_assert(YieldSurface<Y>, "Perzyna: Y must model YieldSurface");
+  static_assert(AnyYieldSurface<Y>, "Perzyna: Y must model YieldSurface or HardeningSurface");
   static_assert(FlowFunction<Flow>, "Perzyna: Flow must model FlowFunction");
 
   /// gamma [1/(Pa s)] fluidity >= 0 (0: no viscoplastic flow at all). SI like every icefrac
@@ -88,7 +88,7 @@ public:
   using T = scalar_type;
   using yield_type = Y;
   static constexpr bool rate_independent = true;
-  static_assert(YieldSurface<Y>, "RateIndependent: Y must model YieldSurface");
+  static_assert(AnyYieldSurface<Y>, "RateIndependent: Y must model YieldSurface or HardeningSurface");
 
   explicit RateIndependent(Y yield) : yield_(yield) {}
   const Y& yield() const noexcept { return yield_; }

@@ -27,6 +27,7 @@
 #include <cmath>
 #include <limits>
 #include <tuple>
+#include <type_traits>
 #include <utility>
 
 namespace icefrac::detail {
@@ -49,6 +50,17 @@ template <class T> struct PrincipalReturn {
   unsigned active = 0;              ///< bit mask of the active surfaces
   Status status = Status::ok;
 };
+
+/// What a hardening surface's return needs beside Q: d sigma_p / dq at fixed trial, from
+/// part_derivatives(p) = d f_part / dq at the returned point (the parts in the return's order).
+/// Differentiating the active-set equations f_i(sigma, q) = phi, Phi(phi) = eta Lambda at the
+/// converged point gives the same matrices as Q, with df/dq as the right-hand side.
+template <class T, int N, class PartDerivatives> struct StressSensitivity {
+  PartDerivatives part_derivatives;                                   ///< p -> d f_part / dq
+  Eigen::Matrix<T, 3, N> stress_by_internal = Eigen::Matrix<T, 3, N>::Zero(); ///< d sigma_p / dq [Pa per unit q]
+};
+/// No sensitivity asked (a surface without internal variables).
+struct NoSensitivity {};
 
 /// Gaussian elimination with partial pivoting on the leading n x n block, rhs columns in place.
 /// Returns false when a pivot is below tol times the largest entry (singular active set);
@@ -210,10 +222,24 @@ template <class T, class Inelastic> T solve_overstress(const Inelastic& inel, T 
   return std::clamp(phi, T(0), hi);
 }
 
+/// d sigma_p / dq of a hydrostatic (apex) return p 1 on part `part`: sf dp + df/dq = d phi and
+/// d phi = kappa d Lambda, dp = -K tr(g) d Lambda, so dp/dq = -(df/dq) / (sf + kappa / (K tr g)).
+template <class Sens, class Inelastic, class T>
+void apex_sensitivity(Sens& sens, const Inelastic& inel, const Vec3<T>& sig, T phi, T eta, T sf, T Ktg, int part) noexcept {
+  T kappa = T(0);
+  if (eta > T(0)) {
+    const T d = inel.overstress_derivative(phi);
+    kappa = d > T(0) ? eta / d : eta / std::numeric_limits<T>::epsilon();
+  }
+  const auto dp = (-sens.part_derivatives(sig).row(part) / (sf + kappa / Ktg)).eval();
+  for (int a = 0; a < 3; ++a) sens.stress_by_internal.row(a) = dp;
+}
+
 /// Return to the planes of Y (no smooth part), trial principal stresses sorted.
-template <class Y, class Inelastic, class T>
+template <class Y, class Inelastic, class T, class Sens = NoSensitivity>
 PrincipalReturn<T> return_to_planes(const Y& y, const Inelastic& inel, const Vec3<T>& trial, const Mat3<T>& De, T eta,
-                                    bool want_Q) noexcept {
+                                    bool want_Q, Sens* sens = nullptr) noexcept {
+  constexpr bool sensitivity = !std::is_same_v<Sens, NoSensitivity>;
   constexpr int n = Y::plane_count;
   static_assert(n <= max_plane_return_surfaces,
                 "ImplicitReturn: a surface of planes alone may have at most 16 planes (max_plane_return_surfaces)");
@@ -281,7 +307,7 @@ PrincipalReturn<T> return_to_planes(const Y& y, const Inelastic& inel, const Vec
       out.stress = sig;
       out.overstress = phi;
       out.active = mask;
-      if (want_Q) {
+      if (want_Q || sensitivity) {
         // Q = I - Gm M^-1 As, M = A + kappa 1 1^T, kappa = d phi / d Lambda = eta / Phi'(phi)
         T kappa = T(0);
         if (eta > T(0)) {
@@ -289,15 +315,26 @@ PrincipalReturn<T> return_to_planes(const Y& y, const Inelastic& inel, const Vec
           kappa = d > T(0) ? eta / d : eta / std::numeric_limits<T>::epsilon();
         }
         Eigen::Matrix<T, 4, 4> M = A_saved;
-        Eigen::Matrix<T, 4, 3> X;
-        for (int r = 0; r < k; ++r) {
+        for (int r = 0; r < k; ++r)
           for (int c = 0; c < k; ++c) M(r, c) += kappa;
-          X.row(r) = a[idx[r]].transpose();
+        if constexpr (sensitivity) { // M dlambda = df/dq, d sigma/dq = -sum Dg dlambda
+          constexpr int nq = decltype(sens->stress_by_internal)::ColsAtCompileTime;
+          const auto dfdq = sens->part_derivatives(sig);
+          Eigen::Matrix<T, 4, 4> Mq = M;
+          Eigen::Matrix<T, 4, nq> L;
+          for (int r = 0; r < k; ++r) L.row(r) = dfdq.row(idx[r]);
+          sens->stress_by_internal.setZero();
+          if (small_solve<T, 4, nq>(Mq, L, k, nq))
+            for (int r = 0; r < k; ++r) sens->stress_by_internal -= Dg[idx[r]] * L.row(r);
         }
-        if (small_solve<T, 4, 3>(M, X, k, 3)) {
-          Mat3<T> Q = Mat3<T>::Identity();
-          for (int r = 0; r < k; ++r) Q -= Dg[idx[r]] * X.row(r);
-          out.Q = Q;
+        if (want_Q) {
+          Eigen::Matrix<T, 4, 3> X;
+          for (int r = 0; r < k; ++r) X.row(r) = a[idx[r]].transpose();
+          if (small_solve<T, 4, 3>(M, X, k, 3)) {
+            Mat3<T> Q = Mat3<T>::Identity();
+            for (int r = 0; r < k; ++r) Q -= Dg[idx[r]] * X.row(r);
+            out.Q = Q;
+          }
         }
       }
       return out;
@@ -330,6 +367,7 @@ PrincipalReturn<T> return_to_planes(const Y& y, const Inelastic& inel, const Vec
             const T beta = eta > T(0) ? eta / (K * tg * sf * (inel.overstress_derivative(phi) + eta * w)) : T(0);
             out.Q = Mat3<T>::Constant(beta / T(3));
           }
+          if constexpr (sensitivity) apex_sensitivity(*sens, inel, sig, phi, eta, sf, K * tg, 0);
           return out;
         }
       }
@@ -436,9 +474,10 @@ bool smooth_alone_newton(const Y& y, const Inelastic& inel, const Vec3<T>& trial
 }
 
 /// Return to a smooth surface (index 0) plus the planes of Y (indices 1..), Newton per active set.
-template <class Y, class Inelastic, class T>
+template <class Y, class Inelastic, class T, class Sens = NoSensitivity>
 PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec3<T>& trial, const Mat3<T>& De, T eta,
-                                    bool want_Q) noexcept {
+                                    bool want_Q, Sens* sens = nullptr) noexcept {
+  constexpr bool sensitivity = !std::is_same_v<Sens, NoSensitivity>;
   constexpr int np = Y::plane_count;
   constexpr int n = 1 + np;
   static_assert(n <= max_smooth_return_surfaces,
@@ -573,7 +612,7 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
       if (mask == 1u) { // the smooth surface alone
         SmoothAloneSystem<T> Js;
         converged = smooth_alone_newton(y, inel, trial, De, eta, tol_f, sig, lam[0], f0_last, Js, out.work.newton_iterations);
-        if (converged && want_Q) { // the general system at sig for Q below
+        if (converged && (want_Q || sensitivity)) { // the general system at sig for Q below
           Jbuf[cur].template topLeftCorner<3, 3>() = Js.A;
           Jbuf[cur].template block<3, 1>(0, 3) = Js.b;
           Jbuf[cur].template block<1, 3>(3, 0) = Js.c.transpose();
@@ -642,6 +681,17 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
         X.template topRows<3>().setIdentity();
         if (active_set_solve<T, 3 + n, 3>(Jbuf[cur], X, m, 3)) out.Q = X.template topRows<3>();
       }
+      if constexpr (sensitivity) {
+        // d x / dq = -J^-1 dr/dq: the flow does not depend on q, so only the f rows have a term
+        constexpr int nq = decltype(sens->stress_by_internal)::ColsAtCompileTime;
+        const auto dfdq = sens->part_derivatives(sig);
+        const T dPhi = f0_last < T(0) ? T(1) : inel.overstress_derivative(f0_last);
+        Eigen::Matrix<T, 3 + n, nq> X = Eigen::Matrix<T, 3 + n, nq>::Zero();
+        X.row(3) = -(dPhi / (T(1) + eta / ls)) * dfdq.row(idx[0]);
+        for (int c = 1; c < k; ++c) X.row(3 + c) = dfdq.row(idx[0]) - dfdq.row(idx[c]);
+        sens->stress_by_internal.setZero();
+        if (active_set_solve<T, 3 + n, nq>(Jbuf[cur], X, m, nq)) sens->stress_by_internal = X.template topRows<3>();
+      }
       return out;
     }
   }
@@ -670,6 +720,7 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
             const T beta = eta > T(0) ? eta / (K * tg * sf * (inel.overstress_derivative(phi) + eta * w)) : T(0);
             out.Q = Mat3<T>::Constant(beta / T(3));
           }
+          if constexpr (sensitivity) apex_sensitivity(*sens, inel, sig, phi, eta, sf, K * tg, 0);
           out.status = Status::ok;
           return out;
         }
@@ -704,13 +755,13 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
   return out;
 }
 
-template <class Y, class Inelastic, class T>
+template <class Y, class Inelastic, class T, class Sens = NoSensitivity>
 PrincipalReturn<T> principal_return(const Y& y, const Inelastic& inel, const Vec3<T>& trial, const Mat3<T>& De, T eta,
-                                    bool want_Q) noexcept {
+                                    bool want_Q, Sens* sens = nullptr) noexcept {
   if constexpr (Y::has_smooth_part)
-    return return_to_smooth(y, inel, trial, De, eta, want_Q);
+    return return_to_smooth(y, inel, trial, De, eta, want_Q, sens);
   else
-    return return_to_planes(y, inel, trial, De, eta, want_Q);
+    return return_to_planes(y, inel, trial, De, eta, want_Q, sens);
 }
 
 } // namespace icefrac::detail

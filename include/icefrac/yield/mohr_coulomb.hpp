@@ -206,6 +206,14 @@ public:
   T uniaxial_compressive_strength() const noexcept { return T(2) * k_ / (T(1) - sin_phi_); }
 
 protected:
+  /// c [Pa] >= 0 changed and the terms derived from it, the angles kept (a softening surface
+  /// at its current cohesion: no trigonometry, no validation, so it is cheap and cannot throw).
+  void set_cohesion(T c) noexcept {
+    c_ = c;
+    k_ = c * cos_phi_;
+    apex_ = sin_phi_ > T(0) ? c * cos_phi_ / sin_phi_ : std::numeric_limits<T>::infinity();
+  }
+
   T c_ = 0, phi_ = 0, psi_ = 0;              // [Pa], [rad], [rad]
   T sin_phi_ = 0, cos_phi_ = 1, sin_psi_ = 0;
   T k_ = 0;                                  // c cos(phi) [Pa]
@@ -232,6 +240,13 @@ public:
   /// c [Pa] >= 0, phi [rad] in [0, pi/2), psi [rad] dilation angle in [0, phi].
   MohrCoulomb(T c, T phi, T psi) : P(c, phi, psi) {
     k_max_ = std::sqrt(T(1) + this->sin_phi_ * this->sin_phi_ / T(3)); // max of cos t - sin t sin(phi)/sqrt3
+  }
+
+  /// The same surface with cohesion c [Pa] >= 0 (the caller keeps c in range; SofteningMohrCoulomb).
+  MohrCoulomb with_cohesion(T c) const noexcept {
+    MohrCoulomb m = *this;
+    m.set_cohesion(c);
+    return m;
   }
 
   /// F from the principal values.
