@@ -19,6 +19,7 @@
 
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 namespace icefrac {
 
@@ -74,7 +75,7 @@ FrozenReturn<T, 0> frozen_return(const Y& y, const Inelastic& inel, const Vec3<T
       const T p = std::min(trial.mean(), yield_traits<Y>::apex_mean_stress(y));
       ret.stress.setConstant(p);
       ret.Q.setZero();
-      if (sens) sens->stress_by_internal.setZero();
+      if constexpr (!std::is_same_v<Sens, NoSensitivity>) sens->stress_by_internal.setZero();
     }
   }
   return {ret.stress, ret.Q, {}, ret.work, ret.active, ret.status};
