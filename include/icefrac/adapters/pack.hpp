@@ -13,8 +13,9 @@
 // layout is the same on every rank, thread and build, so a packed state can move between them.
 //
 // Layout (slot: field), vectors in their own component order (Sym6: Mandel xx yy zz yz zx xy):
-//   MaterialState<T>          13   0-5 stress [Pa], 6-11 plastic_strain [-],
-//                                  12 equivalent_plastic_strain [-]
+//   MaterialState<T, N>     13+N   0-5 stress [Pa], 6-11 plastic_strain [-],
+//                                  12 equivalent_plastic_strain [-], 13.. the N internal
+//                                  variables of a hardening surface (none for N = 0)
 //   CpmState<T>                6   0 kappa, 1 omega, 2 eps_n_pl, 3-5 eps_t_pl [-]
 //   CohesiveState<T>           2   0 lambda_max [-], 1 failed (0 or 1)
 //   LogisticDamageState<T>     1   0 damage [-]
@@ -44,13 +45,14 @@ namespace icefrac {
 /// Which members a state packs, in slot order. Specialised once per state type below.
 template <class State> struct StateFields;
 
-template <class T> struct StateFields<MaterialState<T>> {
+template <class T, int N> struct StateFields<MaterialState<T, N>> {
   using scalar_type = T;
-  static constexpr std::size_t size = 13;
+  static constexpr std::size_t size = 13 + N;
   template <class S, class F> static void fields(S& s, F&& f) {
     f(s.stress);
     f(s.plastic_strain);
     f(s.equivalent_plastic_strain);
+    if constexpr (N > 0) f(s.internal);
   }
 };
 

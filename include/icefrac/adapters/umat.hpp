@@ -24,8 +24,9 @@
 //   - TIME, TEMP, DTEMP, PREDEF, DPRED, CMNAME, COORDS, CELENT, DFGRD0, DFGRD1, NOEL, NPT, LAYER,
 //     KSPT, JSTEP, KINC are not read. DTIME is the step dt [s] of the rate law.
 //
-// STATEV (NSTATV >= statev_count = 13, DEPVAR 13 in the input deck) is the material state packed
-// by adapters/pack.hpp, 1-based as the deck sees it:
+// STATEV (NSTATV >= statev_count_of<M>: 13 plus the yield surface's internal variables, DEPVAR
+// 13 for a perfectly plastic law) is the material state packed by adapters/pack.hpp, 1-based as
+// the deck sees it:
 //   STATEV(1..6)   the stress in Mandel order (11, 22, 33, sqrt2 23, sqrt2 13, sqrt2 12) [Pa]:
 //                  written at the end of the increment for output and restart only; on entry
 //                  the host's STRESS is the stress (Abaqus has already rotated it for NLGEOM).
@@ -33,7 +34,8 @@
 //                  DROT (eps_vp <- DROT eps_vp DROT^T, skipped when DROT is the identity, as in
 //                  a small-strain step), as Abaqus leaves tensor state variables to the UMAT.
 //   STATEV(13)     the equivalent viscoplastic strain int sqrt(2/3 d eps_vp : d eps_vp) [-].
-// Slots beyond 13 are left alone.
+//   STATEV(14..)   a hardening surface's internal variables q (SofteningMohrCoulomb: kappa [-]).
+// Slots beyond those are left alone.
 //
 // Thread safety: the material is const and holds no scratch; a call reads and writes only its
 // arguments, so a host may call it from many threads at once for different points.
@@ -66,7 +68,9 @@
 
 namespace icefrac::umat {
 
-inline constexpr int statev_count = 13; ///< DEPVAR: packed_size<MaterialState<T>>
+inline constexpr int statev_count = 13; ///< DEPVAR of a perfectly plastic law: packed_size<MaterialState<T>>
+/// DEPVAR of material M: its packed state, 13 plus the internal variables.
+template <class M> inline constexpr int statev_count_of = int(packed_size<typename M::State>);
 inline constexpr double cutback = 0.25; ///< PNEWDT on failure: Abaqus' own cutback after divergence
 
 /// What a UMAT runs: a TangentMaterial whose elastic() law gives SSE and the fallback DDSDDE.
@@ -93,11 +97,13 @@ template <class M> constexpr bool creeps() {
 }
 
 /// NDI, NSHR, NTENS, NSTATV as this adapter supports them (ParameterError otherwise).
-inline void check_sizes(int ndi, int nshr, int ntens, int nstatv) {
+inline void check_sizes(int ndi, int nshr, int ntens, int nstatv, int needed) {
   check::require(ndi == 3, "NDI", ndi, "3 (3D, plane strain, axisymmetric; plane stress is not supported)");
   check::require(nshr == 3 || nshr == 1, "NSHR", nshr, "3 (3D) or 1 (plane strain, axisymmetric)");
   check::require(ntens == ndi + nshr, "NTENS", ntens, "NDI + NSHR");
-  check::require(nstatv >= statev_count, "NSTATV", nstatv, "[13, inf) (DEPVAR 13: the packed material state)");
+  const std::string range = "[" + std::to_string(needed) + ", inf) (DEPVAR " + std::to_string(needed) +
+                            ": the packed material state)";
+  check::require(nstatv >= needed, "NSTATV", nstatv, range.c_str());
 }
 
 /// The first n Abaqus components, the missing shears zero.
@@ -123,17 +129,19 @@ Outcome umat(const M& material, double* STRESS, double* STATEV, double* DDSDDE, 
              std::size_t /*CMNAME_length*/) {
   using T = typename M::scalar_type;
   const int ntens = *NTENS;
-  detail::check_sizes(*NDI, *NSHR, ntens, *NSTATV);
+  constexpr int nstatv = statev_count_of<M>;
+  using State = typename M::State;
+  detail::check_sizes(*NDI, *NSHR, ntens, *NSTATV, nstatv);
 
   // The state at the start of the increment: STRESS from the host, the rest from STATEV.
-  MaterialState<T> s = unpack<MaterialState<T>>(std::span<const double, statev_count>(STATEV, statev_count));
+  State s = unpack<State>(std::span<const double, nstatv>(STATEV, nstatv));
   s.stress = abaqus::from_stress<T>(detail::abaqus_vector<T>(STRESS, ntens));
   const Mat3<T> R = Eigen::Map<const Eigen::Matrix3d>(DROT).cast<T>(); // DROT(3,3), column-major
   if (R != Mat3<T>::Identity()) // small strain: no rotation, and no rounding of the stored strain
     s.plastic_strain = from_matrix<T>(R * to_matrix<T>(s.plastic_strain) * R.transpose());
   const Sym6<T> de = abaqus::from_strain<T>(detail::abaqus_vector<T>(DSTRAN, ntens));
 
-  const UpdateResultWithTangent<T> r = material.update_with_tangent(s, de, static_cast<T>(*DTIME));
+  const UpdateResultWithTangent<T, State::internal_count> r = material.update_with_tangent(s, de, static_cast<T>(*DTIME));
 
   *RPL = 0.0;
   *DRPLDT = 0.0;
@@ -148,7 +156,7 @@ Outcome umat(const M& material, double* STRESS, double* STATEV, double* DDSDDE, 
   }
   const Sym6<T> sigma = abaqus::to_stress<T>(r.state.stress);
   for (int k = 0; k < ntens; ++k) STRESS[k] = static_cast<double>(sigma[k]);
-  pack(r.state, std::span<double, statev_count>(STATEV, statev_count));
+  pack(r.state, std::span<double, nstatv>(STATEV, nstatv));
   *SSE = static_cast<double>(material.elastic().energy_density(r.state.stress));
   (detail::creeps<M>() ? *SCD : *SPD) += static_cast<double>(r.dissipation);
   return {r.status, r.work, r.plastic};
