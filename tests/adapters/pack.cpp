@@ -25,9 +25,11 @@ template <class T, int N> bool same_bits(const Eigen::Matrix<T, N, 1>& a, const 
   return true;
 }
 
-template <class T> bool same(const MaterialState<T>& a, const MaterialState<T>& b) {
+template <class T, int N> bool same(const MaterialState<T, N>& a, const MaterialState<T, N>& b) {
+  bool internal = true;
+  if constexpr (N > 0) internal = same_bits(a.internal, b.internal);
   return same_bits(a.stress, b.stress) && same_bits(a.plastic_strain, b.plastic_strain) &&
-         same_bits(a.equivalent_plastic_strain, b.equivalent_plastic_strain);
+         same_bits(a.equivalent_plastic_strain, b.equivalent_plastic_strain) && internal;
 }
 template <class T> bool same(const CpmState<T>& a, const CpmState<T>& b) {
   return same_bits(a.kappa, b.kappa) && same_bits(a.omega, b.omega) && same_bits(a.eps_n_pl, b.eps_n_pl) &&
@@ -61,11 +63,13 @@ template <class T> struct Awkward {
   }
 };
 
-template <class T> MaterialState<T> make_state(Awkward<T>& g, MaterialState<T>*) {
-  MaterialState<T> s;
+template <class T, int N> MaterialState<T, N> make_state(Awkward<T>& g, MaterialState<T, N>*) {
+  MaterialState<T, N> s;
   for (int k = 0; k < 6; ++k) s.stress[k] = g();
   for (int k = 0; k < 6; ++k) s.plastic_strain[k] = g();
   s.equivalent_plastic_strain = g();
+  if constexpr (N > 0)
+    for (int k = 0; k < N; ++k) s.internal[k] = g();
   return s;
 }
 template <class T> CpmState<T> make_state(Awkward<T>& g, CpmState<T>*) {
@@ -124,6 +128,8 @@ template <class State, class U> void check_round_trip(std::uint64_t seed) {
 
 template <class T, class U> void check_all_states() {
   check_round_trip<MaterialState<T>, U>(1);
+  check_round_trip<MaterialState<T, 1>, U>(8); // a hardening surface's kappa
+  check_round_trip<MaterialState<T, 3>, U>(9);
   check_round_trip<CpmState<T>, U>(2);
   check_round_trip<CohesiveState<T>, U>(3);
   check_round_trip<LogisticDamageState<T>, U>(4);
@@ -137,6 +143,7 @@ template <class T, class U> void check_all_states() {
 TEMPLATE_TEST_CASE("pack: sizes are compile-time constants equal to the documented table", "[pack]", float, double) {
   using T = TestType;
   STATIC_REQUIRE(packed_size<MaterialState<T>> == 13);
+  STATIC_REQUIRE(packed_size<MaterialState<T, 2>> == 15);
   STATIC_REQUIRE(packed_size<CpmState<T>> == 6);
   STATIC_REQUIRE(packed_size<CohesiveState<T>> == 2);
   STATIC_REQUIRE(packed_size<LogisticDamageState<T>> == 1);
@@ -167,6 +174,14 @@ TEMPLATE_TEST_CASE("pack: slots follow the documented layout", "[pack]", float, 
     CHECK(a[6 + k] == T(-(k + 1))); // 6-11 plastic strain
   }
   CHECK(a[12] == T(42));
+  MaterialState<T, 2> q;
+  q.equivalent_plastic_strain = T(42);
+  q.internal << T(7), T(8);
+  std::array<T, 15> qa;
+  pack(q, std::span<T, 15>(qa));
+  CHECK(qa[12] == T(42));
+  CHECK(qa[13] == T(7)); // 13.. the internal variables, in order
+  CHECK(qa[14] == T(8));
 
   CpmState<T> c{T(1), T(2), T(3), Vec3<T>(T(4), T(5), T(6))};
   std::array<T, 6> b;

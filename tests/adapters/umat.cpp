@@ -4,6 +4,8 @@
 #include "support.hpp"
 
 #include <icefrac/adapters/umat.hpp>
+#include <icefrac/yield/softening_mohr_coulomb.hpp>
+#include "material/softening_drucker_prager.hpp"
 
 #include <array>
 #include <cmath>
@@ -352,4 +354,35 @@ TEST_CASE("umat: a float Material runs on Abaqus's double arrays", "[umat]") {
   for (int j = 0; j < 6; ++j)
     for (int i = 0; i < 6; ++i) CHECK(std::abs(a.D(i, j) - b.D(i, j)) <= 16 * eps<float> * E);
   for (int k = 0; k < umat::statev_count; ++k) CHECK(double(float(a.statev[k])) == a.statev[k]); // float values, exactly
+}
+
+TEST_CASE("umat: a hardening surface's internal variables live in STATEV(14..)", "[umat][hardening]") {
+  const auto el = IsotropicElastic<double>::from_young_poisson(E, nu);
+  const SofteningMohrCoulomb<double, LinearHardening<double>> mc({c, -5e7, 0.1e6}, deg(phi_deg), deg(psi_deg));
+  const Material library(el, Perzyna(mc, fluidity));
+  const Material user(el, RateIndependent(user_hardening_test::SofteningDruckerPrager<double>{0.1, 1e6, -2e8}));
+  auto drive = [&](const auto& m) {
+    using M = std::decay_t<decltype(m)>;
+    STATIC_REQUIRE(umat::statev_count_of<M> == 14);
+    Host h;
+    h.nstatv = 14;
+    h.statev.assign(14, 0.0);
+    typename M::State s;
+    for (int k = 0; k < 30; ++k) {
+      h.dstran = {-1e-4, 3e-5, 2e-5, 1e-5, 0, 0}; // engineering shear, Abaqus order
+      const auto out = h.call(m);
+      REQUIRE(succeeded(out.status));
+      const auto r = m.update_with_tangent(s, abaqus::from_strain(Sym6<double>(Eigen::Map<const Sym6<double>>(h.dstran.data()))), 1.0);
+      s = r.state;
+      // the host's copy of the state is the direct update's, bit for bit
+      CHECK(h.statev[13] == s.internal[0]);
+      CHECK(h.statev[12] == s.equivalent_plastic_strain);
+    }
+    CHECK(s.internal[0] > 0.0);
+    // a deck that declares 13 state variables is refused, naming NSTATV and the count it needs
+    Host short_deck;
+    CHECK_THROWS_WITH(short_deck.call(m), Catch::Contains("NSTATV") && Catch::Contains("[14, inf)"));
+  };
+  drive(library);
+  drive(user);
 }

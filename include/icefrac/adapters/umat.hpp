@@ -101,8 +101,11 @@ inline void check_sizes(int ndi, int nshr, int ntens, int nstatv, int needed) {
   check::require(ndi == 3, "NDI", ndi, "3 (3D, plane strain, axisymmetric; plane stress is not supported)");
   check::require(nshr == 3 || nshr == 1, "NSHR", nshr, "3 (3D) or 1 (plane strain, axisymmetric)");
   check::require(ntens == ndi + nshr, "NTENS", ntens, "NDI + NSHR");
-  const std::string range = "[" + std::to_string(needed) + ", inf) (DEPVAR " + std::to_string(needed) +
-                            ": the packed material state)";
+  std::string range = "["; // appended piece by piece: GCC 12 misreads "..." + std::string (-Wrestrict)
+  range += std::to_string(needed);
+  range += ", inf) (DEPVAR ";
+  range += std::to_string(needed);
+  range += ": the packed material state)";
   check::require(nstatv >= needed, "NSTATV", nstatv, range.c_str());
 }
 

@@ -688,7 +688,7 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
         const T dPhi = f0_last < T(0) ? T(1) : inel.overstress_derivative(f0_last);
         Eigen::Matrix<T, 3 + n, nq> X = Eigen::Matrix<T, 3 + n, nq>::Zero();
         X.row(3) = -(dPhi / (T(1) + eta / ls)) * dfdq.row(idx[0]);
-        for (int c = 1; c < k; ++c) X.row(3 + c) = dfdq.row(idx[0]) - dfdq.row(idx[c]);
+        for (int c = 1; c < k && c < n; ++c) X.row(3 + c) = dfdq.row(idx[0]) - dfdq.row(idx[c]);
         sens->stress_by_internal.setZero();
         if (active_set_solve<T, 3 + n, nq>(Jbuf[cur], X, m, nq)) sens->stress_by_internal = X.template topRows<3>();
       }
