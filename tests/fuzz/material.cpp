@@ -1,6 +1,7 @@
 // libFuzzer harness: one Material update (sharp or rounded Mohr-Coulomb, with or without the
 // tension cut-off, Perzyna or rate-independent, implicit or explicit, in 3D or through the plane-
-// stress adapter), parameters and inputs from the fuzzer's bytes, extremes included. Construction
+// stress adapter; then a softening Mohr-Coulomb with its internal variable), parameters and
+// inputs from the fuzzer's bytes, extremes included. Construction
 // may refuse parameters (ParameterError); an update must keep the contract of contract.hpp.
 #include "contract.hpp"
 #include "input.hpp"
@@ -10,6 +11,7 @@
 #include <icefrac/material/plane_stress.hpp>
 #include <icefrac/viscoplastic/perzyna.hpp>
 #include <icefrac/yield/mohr_coulomb.hpp>
+#include <icefrac/yield/softening_mohr_coulomb.hpp>
 #include <icefrac/yield/tension_cutoff.hpp>
 
 #include <cmath>
@@ -17,25 +19,30 @@
 using namespace icefrac;
 
 namespace {
-template <class T> bool finite(const MaterialState<T>& s) {
-  return s.stress.allFinite() && s.plastic_strain.allFinite() && std::isfinite(s.equivalent_plastic_strain);
+template <class T, int N> bool finite(const MaterialState<T, N>& s) {
+  bool q = true;
+  if constexpr (N > 0) q = s.internal.allFinite();
+  return s.stress.allFinite() && s.plastic_strain.allFinite() && std::isfinite(s.equivalent_plastic_strain) && q;
 }
-template <class T> bool same_bits(const Sym6<T>& a, const Sym6<T>& b) {
-  for (int k = 0; k < 6; ++k)
-    if (!(a[k] == b[k]) && !(std::isnan(a[k]) && std::isnan(b[k]))) return false;
+template <class T> bool same_bits(T a, T b) { return a == b || (std::isnan(a) && std::isnan(b)); }
+template <class T, int R> bool same_bits(const Eigen::Matrix<T, R, 1>& a, const Eigen::Matrix<T, R, 1>& b) {
+  for (int k = 0; k < R; ++k)
+    if (!same_bits(a[k], b[k])) return false;
   return true;
 }
-template <class T> bool same(const MaterialState<T>& a, const MaterialState<T>& b) {
+template <class T, int N> bool same(const MaterialState<T, N>& a, const MaterialState<T, N>& b) {
+  bool q = true;
+  if constexpr (N > 0) q = same_bits(a.internal, b.internal);
   return same_bits(a.stress, b.stress) && same_bits(a.plastic_strain, b.plastic_strain) &&
-         (a.equivalent_plastic_strain == b.equivalent_plastic_strain ||
-          (std::isnan(a.equivalent_plastic_strain) && std::isnan(b.equivalent_plastic_strain)));
+         same_bits(a.equivalent_plastic_strain, b.equivalent_plastic_strain) && q;
 }
 
 template <class T, class M> void drive(const M& mat, fuzz::Input& in, bool plane_stress) {
-  MaterialState<T> s;
+  typename M::State s;
   for (int k = 0; k < 6; ++k) s.stress[k] = T(in.decade(-3, 9));
   if (in.flag())
     for (int k = 0; k < 6; ++k) s.plastic_strain[k] = T(in.decade(-12, 0));
+  if constexpr (M::State::internal_count > 0) s.internal[0] = T(in.decade(-12, 1));
   Sym6<T> de;
   for (int k = 0; k < 6; ++k) de[k] = T(in.decade(-14, 0));
   const T dt = T(in.flag() ? in.decade(-12, 6) : in.any());
@@ -99,6 +106,11 @@ template <class T> void run(fuzz::Input& in) {
   }
   if (ps) return;
   drive<T>(Material(el), in, false);
+  // a softening pyramid: the Newton on kappa around the return, any slope the bytes give
+  const T modulus = T(in.in(-1e10, 1e9));
+  const T bound = modulus < T(0) ? T(in.in(0.0, 1.0)) * c : c;
+  const SofteningMohrCoulomb<T, LinearHardening<T>> soft(LinearHardening<T>(c, modulus, bound), phi);
+  with_flow<T>(el, soft, in, in.choice(4) == 0);
 }
 } // namespace
 
