@@ -41,7 +41,8 @@ private:
 /// The work an update took, one counter per kind of work (0 where it does not apply).
 struct UpdateWork {
   int active_sets = 0;       ///< active sets of the principal return tried (ImplicitReturn)
-  int newton_iterations = 0; ///< Newton iterations: the smooth return's and the overstress equation's
+  int newton_iterations = 0; ///< Newton iterations: the smooth return's, the overstress equation's and
+                             ///< a hardening surface's on its internal variables
   int substeps = 0;          ///< forward-Euler sub-steps taken (ExplicitEuler)
   friend bool operator==(const UpdateWork&, const UpdateWork&) = default;
 };

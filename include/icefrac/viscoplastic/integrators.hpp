@@ -99,6 +99,7 @@ FrozenReturn<T, N> hardening_return(const H& h, const Inelastic& inel, const Int
   StressSensitivity<T, N, decltype(parts)> sens{parts};
   FrozenReturn<T, N> out;
   const T strain_scale = (Dinv * pr.values).cwiseAbs().maxCoeff();
+  T lo = -std::numeric_limits<T>::infinity(), hi = std::numeric_limits<T>::infinity(); // N = 1: R(lo) < 0 < R(hi)
   for (int it = 0; it < max_iterations; ++it) {
     const auto ret = frozen_return(h.at(q), inel, pr.values, De, eta, want_Q, &sens);
     out.work.active_sets += ret.work.active_sets;
@@ -131,7 +132,12 @@ FrozenReturn<T, N> hardening_return(const H& h, const Inelastic& inel, const Int
     Vq step;
     if constexpr (N == 1) {
       if (!(J(0, 0) > T(0))) break; // softening steeper than the elastic unloading: no unique q_{n+1}
+      // R is increasing in q: keep the root bracketed, and bisect where Newton leaves the bracket
+      // (a kink of a piecewise curve between the iterate and the root)
+      (R[0] < T(0) ? lo : hi) = q[0];
       step[0] = R[0] / J(0, 0);
+      const T next = q[0] - step[0];
+      if (!(next > lo && next < hi) && hi < std::numeric_limits<T>::infinity()) step[0] = q[0] - (lo + hi) / T(2);
     } else {
       step = J.partialPivLu().solve(R);
     }
