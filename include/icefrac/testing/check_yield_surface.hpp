@@ -22,133 +22,26 @@
 #include "icefrac/concepts/material.hpp"
 #include "icefrac/core/invariants.hpp"
 #include "icefrac/core/tensor.hpp"
+#include "icefrac/testing/check_report.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <map>
 #include <random>
-#include <sstream>
 #include <string>
 #include <vector>
 
 namespace icefrac::testing {
 
-/// What check_yield_surface found.
-struct SurfaceReport {
-  int checks = 0;                    ///< comparisons made
-  int skipped = 0;                   ///< difference checks skipped at a kink within the step
-  int failed = 0;                    ///< comparisons that failed
-  std::vector<std::string> failures; ///< one line per failed comparison (the first few of each kind)
-
-  bool ok() const noexcept { return failed == 0; }
-  /// The counts, then every failure listed on its own line.
-  std::string text() const {
-    std::ostringstream o;
-    o << checks << " checks, " << skipped << " skipped at kinks, " << failed << " failed";
-    for (const auto& f : failures) o << "\n  " << f;
-    return o.str();
-  }
-};
+/// What check_yield_surface found (the report every checker of testing/ returns).
+using SurfaceReport = CheckReport;
 
 struct SurfaceCheckOptions {
   int samples = 200;       ///< random stresses
   std::uint64_t seed = 1;  ///< of the generator: a run is reproducible
   double tolerance = 64;   ///< the tolerance is this times eps^(2/3) (relative)
 };
-
-namespace detail {
-
-template <class T> std::string describe(const Sym6<T>& s) {
-  std::ostringstream o;
-  o.precision(std::numeric_limits<T>::max_digits10);
-  o << "(";
-  for (int i = 0; i < 6; ++i) o << (i ? ", " : "") << s[i];
-  o << ")";
-  return o.str();
-}
-
-/// A uniformly random rotation (a normalised Gaussian quaternion).
-template <class T, class G> Mat3<T> random_rotation(G& gen) {
-  std::normal_distribution<double> n(0, 1);
-  Eigen::Quaternion<T> q(T(n(gen)), T(n(gen)), T(n(gen)), T(n(gen)));
-  q.normalize();
-  return q.toRotationMatrix();
-}
-
-template <class T> Sym6<T> rotate(const Sym6<T>& s, const Mat3<T>& R) { return from_matrix<T>(R * to_matrix(s) * R.transpose()); }
-
-template <class T> class Checker {
-public:
-  Checker(SurfaceReport& report, T scale, double factor)
-      : report_(report), scale_(scale), tol_(T(factor) * std::pow(std::numeric_limits<T>::epsilon(), T(2) / T(3))) {}
-
-  T tol() const noexcept { return tol_; }
-  /// The stress size that sets the step and the absolute part of the tolerances [Pa].
-  template <class V> T size(const V& s) const noexcept { return std::max(scale_, T(s.cwiseAbs().maxCoeff())); }
-  /// The central-difference step at a stress of size S: cbrt(eps) S.
-  T step(T S) const noexcept { return std::cbrt(std::numeric_limits<T>::epsilon()) * S; }
-
-  /// |got - want| <= tol * bound; else a failure line naming what, where and by how much.
-  template <class S> bool near(T got, T want, T bound, const char* what, const S& where, int index = -1) {
-    ++report_.checks;
-    const T d = std::abs(got - want);
-    if (d <= tol_ * bound) return true;
-    fail(what, where, index, got, want, tol_ * bound);
-    return false;
-  }
-  template <class S> void require(bool ok, const char* what, const S& where) {
-    ++report_.checks;
-    if (!ok) fail(what, where, -1, T(0), T(0), T(-1));
-  }
-  void skip() noexcept { ++report_.skipped; }
-
-  /// Central differences of f (a scalar or a vector) at x along each coordinate, at h and 2h
-  /// combined so that the h^2 error cancels, into `d` (column k = derivative along k); false
-  /// where the two disagree by more than the tolerance times max(|difference|, floor): a kink
-  /// (or a curvature radius below the step) within 2h.
-  template <class X, class F, class Out> bool differences(const X& x, F&& f, Out& d, T size, T floor) {
-    const T h = step(size);
-    bool smooth = true;
-    for (int k = 0; k < x.size(); ++k) {
-      X xp = x, xm = x, xp2 = x, xm2 = x;
-      xp[k] += h;
-      xm[k] -= h;
-      xp2[k] += 2 * h;
-      xm2[k] -= 2 * h;
-      const auto d1 = ((f(xp) - f(xm)) / (2 * h)).eval();
-      const auto d2 = ((f(xp2) - f(xm2)) / (4 * h)).eval();
-      const T mag = std::max(T(d1.cwiseAbs().maxCoeff()), floor);
-      if (!((d1 - d2).cwiseAbs().maxCoeff() <= tol_ * mag)) smooth = false;
-      d.col(k) = (T(4) * d1 - d2) / T(3); // Richardson: the h^2 terms cancel
-    }
-    return smooth;
-  }
-
-private:
-  template <class S> void fail(const char* what, const S& where, int index, T got, T want, T bound) {
-    ++report_.failed;
-    constexpr int per_kind = 3; // the first few of a kind say enough
-    int& n = counts_[what];
-    if (++n > per_kind) {
-      if (n == per_kind + 1) report_.failures.push_back(std::string(what) + ": more failures not listed");
-      return;
-    }
-    std::ostringstream o;
-    o.precision(std::numeric_limits<T>::max_digits10);
-    o << what << " at " << where;
-    if (index >= 0) o << ", entry " << index;
-    if (bound >= T(0)) o << ": got " << got << ", expected " << want << " (tolerance " << bound << ")";
-    report_.failures.push_back(o.str());
-  }
-
-  SurfaceReport& report_;
-  T scale_, tol_;
-  std::map<std::string, int> counts_;
-};
-
-} // namespace detail
 
 /// Checks y against the YieldSurface contract (and the PrincipalYieldSurface one where y models
 /// it). stress_scale [Pa] > 0 is a typical stress of the surface (its cohesion, its strength):
