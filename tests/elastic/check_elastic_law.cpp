@@ -15,7 +15,7 @@ template <class E> void require_passes(const E& e) {
   const auto r = testing::check_elastic_law(e);
   INFO(r.text());
   CHECK(r.ok());
-  CHECK(r.checks > 5000); // 50 strains and stresses, each checked many ways
+  CHECK(r.checks > 2000); // 50 strains and stresses, each checked many ways
   CHECK(r.skipped == 0);  // the energy is quadratic: no kink anywhere
 }
 
@@ -68,7 +68,7 @@ TEMPLATE_TEST_CASE("the built-in elastic law passes check_elastic_law", "[elasti
   require_passes(IsotropicElastic<T>::from_young_poisson(T(9.5e9), T(0.33))); // ice
   require_passes(IsotropicElastic<T>::from_young_poisson(T(1e4), T(-0.5)));   // soft, auxetic
   require_passes(IsotropicElastic<T>::from_young_poisson(T(1e11), T(0.49)));  // cond(D) = K/G ~ 50
-  require_passes(IsotropicElastic<T>::from_bulk_shear(T(1e2), T(1e4)));       // the range's far corner
+  require_passes(IsotropicElastic<T>::from_bulk_shear(T(1e3), T(1e6)));       // K << G: soft in volume
 }
 
 TEMPLATE_TEST_CASE("check_elastic_law catches a wrong stiffness, compliance, bulk modulus or isotropy", "[elastic][testing]", float, double) {

@@ -22,6 +22,9 @@
 #include "icefrac/core/tensor.hpp"
 #include "icefrac/testing/check_report.hpp"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
