@@ -78,6 +78,15 @@ set_tests_properties("package: icefrac.hpp includes every public header" PROPERT
 add_test(NAME "docs: no private citations or issue numbers, every relative link resolves"
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.cmake)
 
+# Every C++ block of README.md and docs/ compiles and runs, from the page's own text (label
+# `docs`: the blocks build without sanitizers, so the asan run leaves them out).
+add_test(NAME "docs: every C++ block of README.md and docs/ compiles and runs"
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/doc-blocks
+                 -DCXX=${CMAKE_CXX_COMPILER}
+                 "-DINCLUDES=${PROJECT_SOURCE_DIR}/include;$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/compile_doc_blocks.cmake)
+set_tests_properties("docs: every C++ block of README.md and docs/ compiles and runs" PROPERTIES LABELS docs)
+
 # The elastic path (Material<Elastic>, PlaneStress) opens no yield or viscoplastic header.
 add_test(NAME "layering: elastic path includes no yield header"
          COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/layering/elastic_path.hpp

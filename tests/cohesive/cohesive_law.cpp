@@ -479,6 +479,7 @@ namespace {
 /// "How do I add my own curve?": a user's policy is any type with these five members. This one
 /// is a smooth cubic rise-and-fall t = 27/4 lambda (1 - lambda)^2 (peak 1 at lambda = 1/3),
 /// area 27/4 * 1/12 = 9/16, written in a few lines and used unchanged by the cohesive law.
+// --8<-- [start:curve] (docs/extending.md shows this block)
 template <class T> struct CubicTslc {
   using scalar_type = T;
   T value(T l) const noexcept {
@@ -493,6 +494,7 @@ template <class T> struct CubicTslc {
   T initial_slope() const noexcept { return T(27) / T(4); }
   T onset() const noexcept { return T(1) / T(3); }
 };
+// --8<-- [end:curve]
 struct NotACurve {
   using scalar_type = double;
   double value(double) const noexcept { return 0; }

@@ -193,11 +193,13 @@ TEMPLATE_TEST_CASE("bad Coulomb parameters name themselves", "[coulomb][errors]"
 namespace {
 /// A user's own friction law, to show what the FrictionLaw concept asks for: a scalar type and
 /// `mu(v)`, noexcept. Here friction that weakens linearly to a floor.
+// --8<-- [start:friction] (docs/extending.md shows this block)
 template <class T> struct LinearWeakening {
   using scalar_type = T;
   T mu0, slope, floor; // [-], [s/m], [-]
   T mu(T v) const noexcept { return std::max(floor, mu0 - slope * std::abs(v)); }
 };
+// --8<-- [end:friction]
 } // namespace
 static_assert(FrictionLaw<LinearWeakening<double>>);
 static_assert(!FrictionLaw<double>);

@@ -17,7 +17,7 @@
 namespace user_surface_test {
 using namespace icefrac;
 
-// --8<-- [start:surface] (docs/extending.md and the README quote this block)
+// --8<-- [start:surface] (docs/extending.md shows this block)
 /// Drucker-Prager, associated: F = alpha I1 + sqrt(J2) - k [Pa]; alpha [-], k [Pa].
 template <class T> struct DruckerPrager {
   using scalar_type = T;
@@ -140,11 +140,9 @@ template <class T> void check_user_surface() {
 
 TEMPLATE_TEST_CASE("the user's surface passes check_yield_surface", "[material][extending][testing]", float, double) {
   using T = TestType;
-  // --8<-- [start:check]
   const auto report = testing::check_yield_surface(DruckerPrager<T>{T(0.1), T(1e6)}, T(1e6)); // stress scale [Pa]
   INFO(report.text());
   CHECK(report.ok());
-  // --8<-- [end:check]
 }
 
 TEST_CASE("user-defined yield surface", "[material][extending]") {
