@@ -12,3 +12,8 @@ else()
 endif()
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE icefrac::icefrac)
+# the installed testing/ helpers (not in the umbrella header) compile from the package and run
+if(NOT ICEFRAC_SOURCE_DIR)
+  add_executable(consumer_checks checks.cpp)
+  target_link_libraries(consumer_checks PRIVATE icefrac::icefrac)
+endif()

@@ -16,14 +16,13 @@
 //     from strain_rate), and its gradient against central differences is strain_rate(s);
 //   - zero in, zero out, and finite output at tiny and huge inputs of the scalar type.
 // Tolerances: a product with D or a solve with it rounds to a few eps cond(D) relative, cond(D)
-// from the eigenvalues of stiffness(); a central difference at h = cbrt(eps) S of a quadratic
+// from the extreme eigenvalues of stiffness(); a central difference at h = cbrt(eps) S of a quadratic
 // (the energy) has no truncation error and rounds to eps^(2/3) relative.
 #include "icefrac/concepts/material.hpp"
 #include "icefrac/core/tensor.hpp"
 #include "icefrac/testing/check_report.hpp"
 
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
@@ -57,21 +56,30 @@ template <ElasticLaw E> CheckReport check_elastic_law(const E& e, ElasticCheckOp
     return x;
   };
 
-  // the stiffness on its own: symmetric, positive definite, and how well conditioned
+  // the stiffness on its own: symmetric, positive definite (a Cholesky factor), and how well
+  // conditioned: its extreme eigenvalues by power and inverse iteration, whose Rayleigh quotients
+  // err by the square of the vector's error (an eigen-solver would cost seconds of compile time)
   const Mat6<T> D = e.stiffness();
-  const Eigen::SelfAdjointEigenSolver<Mat6<T>> eig((D + D.transpose()) / T(2), Eigen::EigenvaluesOnly);
-  const T lmin = eig.eigenvalues().minCoeff(), lmax = eig.eigenvalues().maxCoeff();
-  const bool pd = all_finite(D) && lmin > T(0) && std::isfinite(lmax);
-  const T cond = pd ? lmax / lmin : T(1); // where D is not usable, its failures are reported below
+  const Eigen::LLT<Mat6<T>> llt(D);
+  const bool pd = all_finite(D) && llt.info() == Eigen::Success;
+  T lmin = T(1), lmax = T(1);
+  if (pd) {
+    Sym6<T> v = random6(T(1)), w = v; // a random start has a part along every eigenvector
+    for (int it = 0; it < 64; ++it) {
+      v = (D * v).normalized();
+      w = llt.solve(w).normalized();
+    }
+    lmax = v.dot(D * v);
+    lmin = w.dot(D * w);
+  }
+  const T cond = pd && lmin > T(0) ? lmax / lmin : T(1); // where D is not usable, its failures are reported below
   const T lin = T(opt.tolerance) * eps * cond;
   const T stress_scale = pd ? lmax * T(opt.strain_scale) : T(1);
   detail::Checker<T> c(report, stress_scale, opt.tolerance);
   const std::string at_D = "stiffness()";
-  c.require(pd, "stiffness() not positive definite (or not finite)", at_D);
+  c.require(pd, "stiffness() not positive definite (no Cholesky factor) or not finite", at_D);
   for (int i = 0; i < 6; ++i)
     for (int j = 0; j < i; ++j) c.within(D(i, j), D(j, i), lin * lmax, "stiffness() not symmetric", at_D, 6 * j + i);
-  const Eigen::LLT<Mat6<T>> llt(D);
-  c.require(llt.info() == Eigen::Success, "stiffness() has no Cholesky factor (not positive definite)", at_D);
   const T K = T(e.bulk()), G = T(e.shear());
   c.require(std::isfinite(K) && K > T(0), "bulk() not positive and finite", at_D);
   c.require(std::isfinite(G) && G > T(0), "shear() not positive and finite", at_D);
