@@ -1,6 +1,7 @@
 // testing::check_cohesive_curve on every built-in traction-separation curve (bilinear,
 // trapezoidal, exponential, tabulated), and on curves broken on purpose: a height, an initial
-// slope, an area that are off by one percent and a jump must each be caught.
+// slope, an area that are off by one percent, an onset that is not the first peak and a jump
+// must each be caught.
 #include "support.hpp"
 
 #include <icefrac/cohesive/tslc.hpp>
@@ -43,6 +44,12 @@ template <class C> struct WrongArea : C {
   T area() const noexcept { return T(1.01) * C::area(); }
 };
 
+/// A trapezoid that names the plateau's end as its onset: t = 1 there, but not first.
+template <class T> struct LateOnset : TrapezoidalTslc<T> {
+  LateOnset() : TrapezoidalTslc<T>(T(0.1), T(0.6)) {}
+  T onset() const noexcept { return T(0.6); }
+};
+
 /// A bilinear curve whose tail drops to zero at lambda = 0.9 (its integral still the smooth one).
 template <class T> struct CutTail : BilinearTslc<T> {
   explicit CutTail(const BilinearTslc<T>& c) : BilinearTslc<T>(c) {}
@@ -68,7 +75,7 @@ TEMPLATE_TEST_CASE("every built-in traction-separation curve passes check_cohesi
   require_passes(TabulatedTslc<T>({T(0), T(0.1), T(0.3), T(0.5), T(1)}, {T(0), T(1), T(1), T(0.4), T(0)}));
 }
 
-TEMPLATE_TEST_CASE("check_cohesive_curve catches a wrong height, slope, area or a jump", "[cohesive][testing]", float, double) {
+TEMPLATE_TEST_CASE("check_cohesive_curve catches a wrong height, slope, area, onset or a jump", "[cohesive][testing]", float, double) {
   using T = TestType;
   const BilinearTslc<T> bilinear(T(0.2));
   const auto h = testing::check_cohesive_curve(Taller(bilinear));
@@ -82,6 +89,9 @@ TEMPLATE_TEST_CASE("check_cohesive_curve catches a wrong height, slope, area or 
   CHECK_FALSE(a.ok());
   CHECK(mentions(a, "integral(1) against area()"));
   CHECK(mentions(a, "area() against quadrature of value() over [0, 1]"));
+  const auto o = testing::check_cohesive_curve(LateOnset<T>());
+  CHECK_FALSE(o.ok());
+  CHECK(mentions(o, "t reaches 1 before onset() (the first lambda with t = 1)"));
   const auto j = testing::check_cohesive_curve(CutTail<T>(bilinear));
   CHECK_FALSE(j.ok());
   CHECK(mentions(j, "t not continuous"));

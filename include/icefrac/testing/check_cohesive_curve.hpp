@@ -5,7 +5,8 @@
 //
 // On a grid over [0, 1] (finer below the onset) and at random lambda it checks
 //   - the normalisation: t(onset()) = 1 to 16 eps (what CohesiveLaw requires when it is built),
-//     t < 1 before the onset (the first lambda with t = 1), 0 <= t <= 1 everywhere;
+//     t < 1 before the onset (the first lambda with t = 1; from cbrt(eps) onset before it, so
+//     that a smooth peak's rounding to 1 counts as the peak), 0 <= t <= 1 everywhere;
 //   - the ends: t(0) = 0; t = 0 at lambda = 1 and beyond; lambda < 0 counts as 0 (t and
 //     integral 0), lambda > 1 as 1 (integral = area);
 //   - continuity: every grid cell is bisected towards its largest change down to the spacing of
@@ -120,7 +121,9 @@ template <TractionSeparation C> CheckReport check_cohesive_curve(const C& curve,
   for (std::size_t i = 0; i < grid.size(); ++i) {
     const T l = grid[i], v = t(l);
     c.require(std::isfinite(v) && v >= T(0) && v <= T(1) + exact, "t not in [0, 1]", at(l));
-    if (l < l1) c.require(v < T(1), "t reaches 1 before onset() (the first lambda with t = 1)", at(l));
+    // a smooth peak is 1 - O(d^2) at a distance d before it: at d >= cbrt(eps) onset that is
+    // still below 1 in the scalar type
+    if (l < l1 * (T(1) - std::cbrt(eps))) c.require(v < T(1), "t reaches 1 before onset() (the first lambda with t = 1)", at(l));
     if (l > T(0)) {
       const T secant = v / l;
       c.require(secant <= secant_before * (T(1) + exact) + exact, "secant t/lambda increases (or exceeds initial_slope())", at(l));
