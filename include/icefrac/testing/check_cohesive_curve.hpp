@@ -133,7 +133,8 @@ template <TractionSeparation C> CheckReport check_cohesive_curve(const C& curve,
       const T a = grid[i - 1];
       quad += detail::adaptive_gauss([&](W x) { return t(T(x)); }, W(a), W(l), qtol);
       c.near(I(l), T(quad), T(1), "integral() against quadrature of value()", at(l));
-      // continuity: follow the largest change of the cell down to the spacing of T
+      // continuity: follow the largest change of the cell down to the spacing of T, where a
+      // continuous curve of slope s moves by s ulp, far below the tolerance for any real curve
       T lo = a, hi = l;
       while (true) {
         const T m = lo + (hi - lo) / T(2);
