@@ -86,6 +86,10 @@ add_test(NAME "docs: every C++ block of README.md and docs/ compiles and runs"
                  "-DINCLUDES=${PROJECT_SOURCE_DIR}/include;$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/compile_doc_blocks.cmake)
 set_tests_properties("docs: every C++ block of README.md and docs/ compiles and runs" PROPERTIES LABELS docs)
+add_test(NAME "docs: the doc-block test refuses a broken block"
+         COMMAND ${CMAKE_COMMAND} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/doc-blocks-refuse -DCXX=${CMAKE_CXX_COMPILER}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_doc_blocks_refuse.cmake)
+set_tests_properties("docs: the doc-block test refuses a broken block" PROPERTIES LABELS docs)
 
 # The elastic path (Material<Elastic>, PlaneStress) opens no yield or viscoplastic header.
 add_test(NAME "layering: elastic path includes no yield header"
