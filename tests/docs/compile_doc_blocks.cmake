@@ -9,10 +9,12 @@
 # A block that is not a complete file says what it needs in an HTML comment on the line before
 # its fence (invisible on the rendered page):
 #   <!-- doc-test: name=ID -->          other blocks may start from this one
-#   <!-- doc-test: after=ID[,ID] -->    this block follows block ID (its code comes first)
+#   <!-- doc-test: after=ID -->         this block follows block ID (its code comes first);
+#                                        after=A, after=B for two
 #   <!-- doc-test: body -->             statements: they become main()'s body, #includes hoisted
 #   <!-- doc-test: body, given: <C++> --> declarations that come first (what the reader's code
-#                                        has, e.g. the state of a quadrature point)
+#                                        has, e.g. the state of a quadrature point; an HTML
+#                                        comment cannot hold "--")
 #   <!-- doc-test: quotes=FILE#NAME -->  the block holds, verbatim, the lines of FILE (from the
 #                                        repository's root) between `--8<-- [start:NAME]` and
 #                                        `--8<-- [end:NAME]`: a page that says "from the test"
