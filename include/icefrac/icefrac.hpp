@@ -44,5 +44,7 @@
 #include "icefrac/viscoplastic/perzyna.hpp"
 #include "icefrac/viscoplastic/mohr_coulomb_return.hpp"
 #include "icefrac/viscoplastic/principal_return.hpp"
+#include "icefrac/yield/hardening_curve.hpp"
 #include "icefrac/yield/mohr_coulomb.hpp"
+#include "icefrac/yield/softening_mohr_coulomb.hpp"
 #include "icefrac/yield/tension_cutoff.hpp"

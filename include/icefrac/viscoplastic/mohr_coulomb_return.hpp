@@ -19,6 +19,7 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 namespace icefrac {
 
@@ -85,9 +86,10 @@ struct PlaneSetTest {
 };
 
 /// The return to the planes of `mask` and return_to_planes's tests of it, with its operations.
-template <class Inelastic, class T, int n>
+template <class Inelastic, class T, int n, class Sens = NoSensitivity>
 PlaneSetTest try_plane_set(const PlaneSet<T, n>& s, const Inelastic& inel, T eta, const Vec3<T>& trial, unsigned mask, bool want_Q,
-                           PrincipalReturn<T>& out) noexcept {
+                           PrincipalReturn<T>& out, Sens* sens = nullptr) noexcept {
+  constexpr bool sensitivity = !std::is_same_v<Sens, NoSensitivity>;
   PlaneSetTest t;
   ++out.work.active_sets;
   int idx[max_active_surfaces], k = 0;
@@ -100,7 +102,7 @@ PlaneSetTest try_plane_set(const PlaneSet<T, n>& s, const Inelastic& inel, T eta
     B(r, 1) = T(1);
   }
   Eigen::Matrix<T, 4, 4> A_saved; // (the leading k x k block is all that is read)
-  if (want_Q)
+  if (want_Q || sensitivity)
     for (int r = 0; r < k; ++r)
       for (int c = 0; c < k; ++c) A_saved(r, c) = A(r, c);
   T growth = T(1);
@@ -157,7 +159,7 @@ PlaneSetTest try_plane_set(const PlaneSet<T, n>& s, const Inelastic& inel, T eta
   out.stress = sig;
   out.overstress = phi;
   out.active = mask;
-  if (want_Q) {
+  if (want_Q || sensitivity) {
     // Q = I - Gm M^-1 As, M = A + kappa 1 1^T, kappa = d phi / d Lambda = eta / Phi'(phi)
     T kappa = T(0);
     if (eta > T(0)) {
@@ -165,15 +167,26 @@ PlaneSetTest try_plane_set(const PlaneSet<T, n>& s, const Inelastic& inel, T eta
       kappa = d > T(0) ? eta / d : eta / std::numeric_limits<T>::epsilon();
     }
     Eigen::Matrix<T, 4, 4> M;
-    Eigen::Matrix<T, 4, 3> X;
-    for (int r = 0; r < k; ++r) {
+    for (int r = 0; r < k; ++r)
       for (int c = 0; c < k; ++c) M(r, c) = A_saved(r, c) + kappa;
-      X.row(r) = s.a[idx[r]].transpose();
+    if constexpr (sensitivity) { // M dlambda = df/dq, d sigma/dq = -sum Dg dlambda
+      constexpr int nq = decltype(sens->stress_by_internal)::ColsAtCompileTime;
+      const auto dfdq = sens->part_derivatives(sig);
+      Eigen::Matrix<T, 4, 4> Mq = M;
+      Eigen::Matrix<T, 4, nq> L;
+      for (int r = 0; r < k; ++r) L.row(r) = dfdq.row(idx[r]);
+      sens->stress_by_internal.setZero();
+      if (small_solve<T, 4, nq>(Mq, L, k, nq))
+        for (int r = 0; r < k; ++r) sens->stress_by_internal -= s.Dg[idx[r]] * L.row(r);
     }
-    if (small_solve<T, 4, 3>(M, X, k, 3)) {
-      Mat3<T> Q = Mat3<T>::Identity();
-      for (int r = 0; r < k; ++r) Q -= s.Dg[idx[r]] * X.row(r);
-      out.Q = Q;
+    if (want_Q) {
+      Eigen::Matrix<T, 4, 3> X;
+      for (int r = 0; r < k; ++r) X.row(r) = s.a[idx[r]].transpose();
+      if (small_solve<T, 4, 3>(M, X, k, 3)) {
+        Mat3<T> Q = Mat3<T>::Identity();
+        for (int r = 0; r < k; ++r) Q -= s.Dg[idx[r]] * X.row(r);
+        out.Q = Q;
+      }
     }
   }
   return t;
@@ -209,9 +222,9 @@ template <class Y> constexpr unsigned next_region(unsigned mask, const PlaneSetT
 }
 
 /// Return to the sharp Mohr-Coulomb pyramid (and cap) by regions; the enumeration as fallback.
-template <class Y, class Inelastic, class T>
+template <class Y, class Inelastic, class T, class Sens = NoSensitivity>
 PrincipalReturn<T> return_to_mohr_coulomb(const Y& y, const Inelastic& inel, const Vec3<T>& trial, const Mat3<T>& De, T eta,
-                                          bool want_Q) noexcept {
+                                          bool want_Q, Sens* sens = nullptr) noexcept {
   constexpr int n = Y::plane_count;
   const auto s = plane_set(y, trial, De);
   PrincipalReturn<T> out;
@@ -222,7 +235,7 @@ PrincipalReturn<T> return_to_mohr_coulomb(const Y& y, const Inelastic& inel, con
   unsigned mask = s.f[0] > s.tol_f ? 1u : (cap_violated ? 8u : 0u);
   PlaneSetTest main_plane;
   for (int region = 0; region < 5 && mask; ++region) {
-    PlaneSetTest t = try_plane_set(s, inel, eta, trial, mask, want_Q, out);
+    PlaneSetTest t = try_plane_set(s, inel, eta, trial, mask, want_Q, out, sens);
     if (t.accepted) return out;
     if (mask == 1u && cap_violated && (t.outside & 8u)) { // beyond the cap: the cap's own return next
       main_plane = t;
@@ -237,7 +250,7 @@ PrincipalReturn<T> return_to_mohr_coulomb(const Y& y, const Inelastic& inel, con
     mask = next_region<Y>(mask, t);
   }
   const int tried = out.work.active_sets, iterations = out.work.newton_iterations;
-  out = return_to_planes(y, inel, trial, De, eta, want_Q);
+  out = return_to_planes(y, inel, trial, De, eta, want_Q, sens);
   out.work.active_sets += tried;
   out.work.newton_iterations += iterations;
   return out;
@@ -245,13 +258,13 @@ PrincipalReturn<T> return_to_mohr_coulomb(const Y& y, const Inelastic& inel, con
 
 /// The principal return of ImplicitReturn: by regions for the sharp Mohr-Coulomb surfaces, else
 /// principal_return's enumeration or Newton.
-template <class Y, class Inelastic, class T>
+template <class Y, class Inelastic, class T, class Sens = NoSensitivity>
 PrincipalReturn<T> implicit_principal_return(const Y& y, const Inelastic& inel, const Vec3<T>& trial, const Mat3<T>& De, T eta,
-                                             bool want_Q) noexcept {
+                                             bool want_Q, Sens* sens = nullptr) noexcept {
   if constexpr (has_mohr_coulomb_regions<Y>)
-    return return_to_mohr_coulomb(y, inel, trial, De, eta, want_Q);
+    return return_to_mohr_coulomb(y, inel, trial, De, eta, want_Q, sens);
   else
-    return principal_return(y, inel, trial, De, eta, want_Q);
+    return principal_return(y, inel, trial, De, eta, want_Q, sens);
 }
 
 } // namespace detail
