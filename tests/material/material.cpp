@@ -225,7 +225,7 @@ TEMPLATE_TEST_CASE("the rounded cone nearly parallel to the cap (phi = 89 deg) r
                    float, double) {
   // The extremes matrix's former flat_cap class: the cone is parallel to the cap plane to
   // 1 - sin(phi) = 1.5e-4 and the Newton on the cone + cap set diverged from the trial; it now
-  // starts from the converged return of the largest subset already tried (principal_return.hpp).
+  // starts from the converged return of the largest subset already tried (smooth_return.hpp).
   using T = TestType;
   const auto el = IsotropicElastic<T>::from_young_poisson(T(9.5e9), T(0.3));
   std::mt19937_64 rng(43);

@@ -35,7 +35,7 @@ template <class T> void check_user_hardening() {
   s0.stress[5] = T(0.4e6);
   s0.internal[0] = T(1e-3); // already softened: k = 0.8 MPa
   const T F0 = dp.at(s0.internal).value(s0.stress), scale = s0.stress.norm();
-  // the Newton returns stop at residuals of 256 eps of the stress scale (principal_return.hpp)
+  // the Newton returns stop at residuals of 256 eps of the stress scale (smooth_return.hpp)
   const T tol = T(2048) * eps<T> * scale;
   INFO(sizeof(T));
 

@@ -81,7 +81,7 @@ template <class T> void check_user_surface() {
   s0.stress = diag3<T>(T(3e6), T(0), T(0)); // F0 = 0.3 + sqrt(3) - 1 MPa > 0, far from the apex
   s0.stress[5] = T(0.4e6);
   const T F0 = dp.value(s0.stress), scale = s0.stress.norm();
-  // the Newton return stops at residuals of 256 eps times the stress scale (principal_return.hpp)
+  // the Newton return stops at residuals of 256 eps times the stress scale (smooth_return.hpp)
   const T tol = T(2048) * eps<T> * scale;
 
   // implicit, rate-independent: dl = F0 / H from F(sigma_tr - dl D n) = F0 - H dl = 0

@@ -48,10 +48,10 @@
 //                                                  smooth part, then the planes) that cannot
 //                                                  occur: the return skips them [true]
 //   y.principal_value(p)          T            F at sorted principal values [max over parts]
-//  limits of the implicit return (static_asserts in viscoplastic/principal_return.hpp): at most
-//  4 surfaces active at once (3 principal stresses and the overstress fix a point); planes alone
-//  at most 16 surfaces; a smooth part and planes at most 8 in all (a warm start per active set,
-//  2^(1 + plane_count) of them, on the stack).
+//  limits of the implicit return (static_asserts in viscoplastic/plane_return.hpp and
+//  smooth_return.hpp): at most 4 surfaces active at once (3 principal stresses and the overstress
+//  fix a point); planes alone at most 16 surfaces; a smooth part and planes at most 8 in all (a
+//  warm start per active set, 2^(1 + plane_count) of them, on the stack).
 //
 // ApexSurface<Y>: a PrincipalYieldSurface that says where its apex is (WithTensionCutoff needs it
 // to check sigma_T, and states +inf for a surface with none, such as von Mises):

@@ -15,7 +15,7 @@
 #include "icefrac/core/invariants.hpp"
 #include "icefrac/core/status.hpp"
 #include "icefrac/core/tensor.hpp"
-#include "icefrac/viscoplastic/mohr_coulomb_return.hpp"
+#include "icefrac/viscoplastic/principal_return.hpp"
 
 #include <cmath>
 #include <limits>
@@ -69,7 +69,7 @@ template <class T, int N> struct FrozenReturn {
 template <class Y, class Inelastic, class T, class Sens = NoSensitivity>
 FrozenReturn<T, 0> frozen_return(const Y& y, const Inelastic& inel, const Vec3<T>& trial, const Mat3<T>& De, T eta,
                                  bool want_Q, Sens* sens = nullptr) noexcept {
-  auto ret = implicit_principal_return(y, inel, trial, De, eta, want_Q, sens);
+  auto ret = principal_return(y, inel, trial, De, eta, want_Q, sens);
   if (ret.status == Status::degenerate) {
     if constexpr (!Y::has_smooth_part) {
       const T p = std::min(trial.mean(), yield_traits<Y>::apex_mean_stress(y));

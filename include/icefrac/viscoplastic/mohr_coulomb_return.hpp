@@ -2,7 +2,7 @@
 // The return to the sharp Mohr-Coulomb pyramid, alone or with the Rankine cap, by regions
 // (Clausen, Damkilde and Andersen 2006, 2007): which plane, edge line, apex or cap corner the
 // trial stress returns to follows from sign tests, not from the enumeration of
-// principal_return.hpp. The boundary between the region of a set of planes and that of a larger
+// plane_return.hpp. The boundary between the region of a set of planes and that of a larger
 // set is where the set's return reaches the larger set's edge, so the tests are the set's own
 // return: its order against the sextant edges (sigma_1 >= sigma_2 >= sigma_3), the planes outside
 // the set it violates, its multipliers' signs. Starting from the violated main plane (or the
@@ -12,7 +12,9 @@
 // the return equals the enumeration's bit for bit whenever both find the same set.
 #include "icefrac/core/status.hpp"
 #include "icefrac/core/tensor.hpp"
-#include "icefrac/viscoplastic/principal_return.hpp"
+#include "icefrac/viscoplastic/active_sets.hpp"
+#include "icefrac/viscoplastic/plane_return.hpp"
+#include "icefrac/viscoplastic/small_solve.hpp"
 
 #include <algorithm>
 #include <array>
@@ -254,17 +256,6 @@ PrincipalReturn<T> return_to_mohr_coulomb(const Y& y, const Inelastic& inel, con
   out.work.active_sets += tried;
   out.work.newton_iterations += iterations;
   return out;
-}
-
-/// The principal return of ImplicitReturn: by regions for the sharp Mohr-Coulomb surfaces, else
-/// principal_return's enumeration or Newton.
-template <class Y, class Inelastic, class T, class Sens = NoSensitivity>
-PrincipalReturn<T> implicit_principal_return(const Y& y, const Inelastic& inel, const Vec3<T>& trial, const Mat3<T>& De, T eta,
-                                             bool want_Q, Sens* sens = nullptr) noexcept {
-  if constexpr (has_mohr_coulomb_regions<Y>)
-    return return_to_mohr_coulomb(y, inel, trial, De, eta, want_Q, sens);
-  else
-    return principal_return(y, inel, trial, De, eta, want_Q, sens);
 }
 
 } // namespace detail
