@@ -8,8 +8,8 @@
 // the set it violates, its multipliers' signs. Starting from the violated main plane (or the
 // sigma_1 cap), each failed test names the plane to add or drop; at most five closed-form solves,
 // then the enumeration takes over (ties at rounding level, flow beyond the apex, a region the
-// tests miss). A set is accepted by the enumeration's own tests and solved by its operations, so
-// the return equals the enumeration's bit for bit whenever both find the same set.
+// tests miss). A set is solved and tested by the enumeration's own try_plane_set, so the return
+// equals the enumeration's bit for bit whenever both find the same set.
 #include "icefrac/core/status.hpp"
 #include "icefrac/core/tensor.hpp"
 #include "icefrac/viscoplastic/active_sets.hpp"
@@ -37,16 +37,9 @@ template <class Y> inline constexpr bool has_mohr_coulomb_regions = false;
 template <class T> inline constexpr bool has_mohr_coulomb_regions<MohrCoulomb<T, SharpCorners>> = true;
 template <class T> inline constexpr bool has_mohr_coulomb_regions<WithTensionCutoff<MohrCoulomb<T, SharpCorners>>> = true;
 
-/// The planes at a trial point, as return_to_planes computes them.
-template <class T, int n> struct PlaneSet {
-  std::array<Vec3<T>, n> a, Dg; // normals, D times flows
-  std::array<T, n> f, offset;    // f at the trial, offsets [Pa]
-  T tol_f, tol_l;                // return_to_planes's tolerances on f [Pa] and on multipliers
-};
-
-/// The planes at a trial point with return_to_planes's values, bit for bit: its products with the
-/// zero entries of the normals and flows add exact zeros, so they are left out.
-template <class Y, class T> PlaneSet<T, Y::plane_count> plane_set(const Y& y, const Vec3<T>& trial, const Mat3<T>& De) noexcept {
+/// plane_set for the Mohr-Coulomb planes, bit for bit: the products with the zero entries of the
+/// normals and flows add exact zeros, so they are left out.
+template <class Y, class T> PlaneSet<T, Y::plane_count> mohr_coulomb_plane_set(const Y& y, const Vec3<T>& trial, const Mat3<T>& De) noexcept {
   constexpr int n = Y::plane_count;
   PlaneSet<T, n> s;
   const auto p0 = yield_traits<Y>::plane(y, 0);
@@ -76,122 +69,6 @@ template <class Y, class T> PlaneSet<T, Y::plane_count> plane_set(const Y& y, co
   s.tol_f = T(256) * std::numeric_limits<T>::epsilon() * scale;
   s.tol_l = s.tol_f / De.cwiseAbs().maxCoeff();
   return s;
-}
-
-/// What one active set's return says: accepted, or which tests failed (for the next region).
-struct PlaneSetTest {
-  bool solved = false, accepted = false;
-  bool above = false, below = false; // sigma_2 > sigma_1, sigma_3 > sigma_2 beyond rounding
-  unsigned outside = 0u;             // planes not in the set that the return violates
-  int worst = -1;                    // the one it violates most
-  int negative = -1;                 // the plane of the most negative multiplier, if one is
-};
-
-/// The return to the planes of `mask` and return_to_planes's tests of it, with its operations.
-template <class Inelastic, class T, int n, class Sens = NoSensitivity>
-PlaneSetTest try_plane_set(const PlaneSet<T, n>& s, const Inelastic& inel, T eta, const Vec3<T>& trial, unsigned mask, bool want_Q,
-                           PrincipalReturn<T>& out, Sens* sens = nullptr) noexcept {
-  constexpr bool sensitivity = !std::is_same_v<Sens, NoSensitivity>;
-  PlaneSetTest t;
-  ++out.work.active_sets;
-  int idx[max_active_surfaces], k = 0;
-  for (unsigned m = mask; m != 0u; m &= m - 1u) idx[k++] = std::countr_zero(m);
-  Eigen::Matrix<T, 4, 4> A;
-  Eigen::Matrix<T, 4, 2> B;
-  for (int r = 0; r < k; ++r) {
-    for (int c = 0; c < k; ++c) A(r, c) = s.a[idx[r]].dot(s.Dg[idx[c]]);
-    B(r, 0) = s.f[idx[r]];
-    B(r, 1) = T(1);
-  }
-  Eigen::Matrix<T, 4, 4> A_saved; // (the leading k x k block is all that is read)
-  if (want_Q || sensitivity)
-    for (int r = 0; r < k; ++r)
-      for (int c = 0; c < k; ++c) A_saved(r, c) = A(r, c);
-  T growth = T(1);
-  if (k == 1) { // small_solve's operations for one plane: no pivoting, no elimination
-    if (!(std::abs(A(0, 0)) > T(64) * std::numeric_limits<T>::epsilon() * std::abs(A(0, 0)))) return t;
-    B(0, 0) = B(0, 0) / A(0, 0);
-    B(0, 1) = B(0, 1) / A(0, 0);
-  } else if (!small_solve<T, 4, 2>(A, B, k, 2, &growth)) {
-    return t;
-  }
-  T u = 0, w = 0;
-  for (int r = 0; r < k; ++r) {
-    u += B(r, 0);
-    w += B(r, 1);
-  }
-  if (!(u > T(0)) || !(w > T(0))) return t;
-  t.solved = true;
-  const T phi = solve_overstress(inel, eta, u, w, s.tol_f, out.work.newton_iterations);
-  bool ok = true;
-  Vec3<T> sig = trial;
-  T most_negative = -s.tol_l;
-  for (int r = 0; r < k; ++r) {
-    const T lam = B(r, 0) - phi * B(r, 1);
-    if (lam < -s.tol_l) ok = false;
-    if (lam < most_negative) {
-      most_negative = lam;
-      t.negative = idx[r];
-    }
-    sig -= lam * s.Dg[idx[r]];
-  }
-  const T tol_order = s.tol_f * growth;
-  t.above = sig[0] < sig[1] - tol_order;
-  t.below = sig[1] < sig[2] - tol_order;
-  // the planes at sig, from their nonzero entries (the zeros' products add exact zeros)
-  const T a = s.a[0][0], b = s.a[0][2];
-  std::array<T, n> fs;
-  fs[0] = (a * sig[0] + b * sig[2]) - s.offset[0];
-  fs[1] = (a * sig[1] + b * sig[2]) - s.offset[1];
-  fs[2] = (a * sig[0] + b * sig[1]) - s.offset[2];
-  for (int i = 3; i < n; ++i) fs[i] = sig[i - 3] - s.offset[i];
-  T worst = phi + s.tol_f;
-  for (unsigned m = ~mask & ((1u << n) - 1u); m != 0u; m &= m - 1u) {
-    const int i = std::countr_zero(m);
-    if (fs[i] > phi + s.tol_f) {
-      t.outside |= 1u << i;
-      if (fs[i] > worst) {
-        worst = fs[i];
-        t.worst = i;
-      }
-    }
-  }
-  if (!ok || t.above || t.below || t.outside) return t;
-  t.accepted = true;
-  out.stress = sig;
-  out.overstress = phi;
-  out.active = mask;
-  if (want_Q || sensitivity) {
-    // Q = I - Gm M^-1 As, M = A + kappa 1 1^T, kappa = d phi / d Lambda = eta / Phi'(phi)
-    T kappa = T(0);
-    if (eta > T(0)) {
-      const T d = inel.overstress_derivative(phi);
-      kappa = d > T(0) ? eta / d : eta / std::numeric_limits<T>::epsilon();
-    }
-    Eigen::Matrix<T, 4, 4> M;
-    for (int r = 0; r < k; ++r)
-      for (int c = 0; c < k; ++c) M(r, c) = A_saved(r, c) + kappa;
-    if constexpr (sensitivity) { // M dlambda = df/dq, d sigma/dq = -sum Dg dlambda
-      constexpr int nq = decltype(sens->stress_by_internal)::ColsAtCompileTime;
-      const auto dfdq = sens->part_derivatives(sig);
-      Eigen::Matrix<T, 4, 4> Mq = M;
-      Eigen::Matrix<T, 4, nq> L;
-      for (int r = 0; r < k; ++r) L.row(r) = dfdq.row(idx[r]);
-      sens->stress_by_internal.setZero();
-      if (small_solve<T, 4, nq>(Mq, L, k, nq))
-        for (int r = 0; r < k; ++r) sens->stress_by_internal -= s.Dg[idx[r]] * L.row(r);
-    }
-    if (want_Q) {
-      Eigen::Matrix<T, 4, 3> X;
-      for (int r = 0; r < k; ++r) X.row(r) = s.a[idx[r]].transpose();
-      if (small_solve<T, 4, 3>(M, X, k, 3)) {
-        Mat3<T> Q = Mat3<T>::Identity();
-        for (int r = 0; r < k; ++r) Q -= s.Dg[idx[r]] * X.row(r);
-        out.Q = Q;
-      }
-    }
-  }
-  return t;
 }
 
 /// The next region after a failed set: a return above the sextant's upper edge (sigma_2 >
@@ -228,7 +105,7 @@ template <class Y, class Inelastic, class T, class Sens = NoSensitivity>
 PrincipalReturn<T> return_to_mohr_coulomb(const Y& y, const Inelastic& inel, const Vec3<T>& trial, const Mat3<T>& De, T eta,
                                           bool want_Q, Sens* sens = nullptr) noexcept {
   constexpr int n = Y::plane_count;
-  const auto s = plane_set(y, trial, De);
+  const auto s = mohr_coulomb_plane_set(y, trial, De);
   PrincipalReturn<T> out;
   out.stress = trial;
   if (*std::max_element(s.f.begin(), s.f.end()) <= s.tol_f) return out; // on the surface to rounding: no flow
@@ -237,7 +114,7 @@ PrincipalReturn<T> return_to_mohr_coulomb(const Y& y, const Inelastic& inel, con
   unsigned mask = s.f[0] > s.tol_f ? 1u : (cap_violated ? 8u : 0u);
   PlaneSetTest main_plane;
   for (int region = 0; region < 5 && mask; ++region) {
-    PlaneSetTest t = try_plane_set(s, inel, eta, trial, mask, want_Q, out, sens);
+    PlaneSetTest t = try_plane_set<true>(s, inel, eta, trial, mask, want_Q, out, sens);
     if (t.accepted) return out;
     if (mask == 1u && cap_violated && (t.outside & 8u)) { // beyond the cap: the cap's own return next
       main_plane = t;

@@ -1,7 +1,8 @@
 #pragma once
 // The return to a surface of planes (no smooth part) in principal space: per active set one
 // k x k solve plus the scalar overstress equation (closed form for Phi = F), the closed-form
-// plane/edge/apex return of Clausen, Damkilde and Andersen (2006); the active set is the first
+// plane/edge/apex return of Clausen, Damkilde and Andersen (2006), solved and tested by
+// try_plane_set (which mohr_coulomb_return.hpp shares); the active set is the first
 // KKT-consistent one in a fixed enumeration (the brute-force oracle of docs/derivations.md,
 // "Active sets", ordered so the common cases come first), the hydrostatic apex where none is.
 #include "icefrac/concepts/material.hpp"
@@ -14,10 +15,161 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
+#include <cmath>
 #include <limits>
 #include <type_traits>
 
 namespace icefrac::detail {
+
+/// The planes at a trial point.
+template <class T, int n> struct PlaneSet {
+  std::array<Vec3<T>, n> a, Dg; // normals, D times flows
+  std::array<T, n> f, offset;    // f at the trial, offsets [Pa]
+  T tol_f, tol_l;                // tolerances on f [Pa] and on the multipliers
+};
+
+/// The planes of Y at a trial point, and the tolerances of the return to them.
+template <class Y, class T> PlaneSet<T, Y::plane_count> plane_set(const Y& y, const Vec3<T>& trial, const Mat3<T>& De) noexcept {
+  constexpr int n = Y::plane_count;
+  PlaneSet<T, n> s;
+  T scale = trial.cwiseAbs().maxCoeff();
+  for (int i = 0; i < n; ++i) {
+    const auto p = yield_traits<Y>::plane(y, i);
+    s.a[i] = p.normal;
+    s.Dg[i] = De * p.flow;
+    s.f[i] = p.normal.dot(trial) - p.offset;
+    s.offset[i] = p.offset;
+    scale = std::max(scale, std::abs(p.offset));
+  }
+  s.tol_f = T(256) * std::numeric_limits<T>::epsilon() * scale;
+  s.tol_l = s.tol_f / De.cwiseAbs().maxCoeff();
+  return s;
+}
+
+/// What one active set's return says: accepted, or which tests failed (for the next region).
+struct PlaneSetTest {
+  bool solved = false, accepted = false;
+  bool above = false, below = false; // sigma_2 > sigma_1, sigma_3 > sigma_2 beyond rounding
+  unsigned outside = 0u;             // planes not in the set that the return violates
+  int worst = -1;                    // the one it violates most
+  int negative = -1;                 // the plane of the most negative multiplier, if one is
+};
+
+/// The return to the planes of `mask` and its tests: the multipliers' signs, the order
+/// sigma_1 >= sigma_2 >= sigma_3 (the planes describe the surface near the sorted sextant), the
+/// planes outside the set; Q and d sigma/dq when it passes. `mohr_coulomb`: the planes' values at
+/// the return from their nonzero entries (mohr_coulomb_return.hpp's layout).
+template <bool mohr_coulomb = false, class Inelastic, class T, int n, class Sens = NoSensitivity>
+PlaneSetTest try_plane_set(const PlaneSet<T, n>& s, const Inelastic& inel, T eta, const Vec3<T>& trial, unsigned mask, bool want_Q,
+                           PrincipalReturn<T>& out, Sens* sens = nullptr) noexcept {
+  constexpr bool sensitivity = !std::is_same_v<Sens, NoSensitivity>;
+  PlaneSetTest t;
+  ++out.work.active_sets;
+  int idx[max_active_surfaces], k = 0;
+  for (unsigned m = mask; m != 0u; m &= m - 1u) idx[k++] = std::countr_zero(m);
+  Eigen::Matrix<T, 4, 4> A;
+  Eigen::Matrix<T, 4, 2> B;
+  for (int r = 0; r < k; ++r) {
+    for (int c = 0; c < k; ++c) A(r, c) = s.a[idx[r]].dot(s.Dg[idx[c]]);
+    B(r, 0) = s.f[idx[r]];
+    B(r, 1) = T(1);
+  }
+  Eigen::Matrix<T, 4, 4> A_saved; // (the leading k x k block is all that is read)
+  if (want_Q || sensitivity)
+    for (int r = 0; r < k; ++r)
+      for (int c = 0; c < k; ++c) A_saved(r, c) = A(r, c);
+  T growth = T(1);
+  if (k == 1) { // small_solve's operations for one plane: no pivoting, no elimination
+    if (!(std::abs(A(0, 0)) > T(64) * std::numeric_limits<T>::epsilon() * std::abs(A(0, 0)))) return t;
+    B(0, 0) = B(0, 0) / A(0, 0);
+    B(0, 1) = B(0, 1) / A(0, 0);
+  } else if (!small_solve<T, 4, 2>(A, B, k, 2, &growth)) {
+    return t;
+  }
+  T u = 0, w = 0;
+  for (int r = 0; r < k; ++r) {
+    u += B(r, 0);
+    w += B(r, 1);
+  }
+  if (!(u > T(0)) || !(w > T(0))) return t;
+  t.solved = true;
+  const T phi = solve_overstress(inel, eta, u, w, s.tol_f, out.work.newton_iterations);
+  bool ok = true;
+  Vec3<T> sig = trial;
+  T most_negative = -s.tol_l;
+  for (int r = 0; r < k; ++r) {
+    const T lam = B(r, 0) - phi * B(r, 1);
+    if (lam < -s.tol_l) ok = false;
+    if (lam < most_negative) {
+      most_negative = lam;
+      t.negative = idx[r];
+    }
+    sig -= lam * s.Dg[idx[r]];
+  }
+  // the order must survive the return to the solve's rounding (nearly parallel planes, phi -> 90
+  // deg, amplify it at their edges)
+  const T tol_order = s.tol_f * growth;
+  t.above = sig[0] < sig[1] - tol_order;
+  t.below = sig[1] < sig[2] - tol_order;
+  std::array<T, n> fs;
+  if constexpr (mohr_coulomb) { // from the nonzero entries: the zeros' products add exact zeros
+    const T a = s.a[0][0], b = s.a[0][2];
+    fs[0] = (a * sig[0] + b * sig[2]) - s.offset[0];
+    fs[1] = (a * sig[1] + b * sig[2]) - s.offset[1];
+    fs[2] = (a * sig[0] + b * sig[1]) - s.offset[2];
+    for (int i = 3; i < n; ++i) fs[i] = sig[i - 3] - s.offset[i];
+  } else {
+    for (int i = 0; i < n; ++i) fs[i] = s.a[i].dot(sig) - s.offset[i];
+  }
+  T worst = phi + s.tol_f;
+  for (unsigned m = ~mask & ((1u << n) - 1u); m != 0u; m &= m - 1u) {
+    const int i = std::countr_zero(m);
+    if (fs[i] > phi + s.tol_f) {
+      t.outside |= 1u << i;
+      if (fs[i] > worst) {
+        worst = fs[i];
+        t.worst = i;
+      }
+    }
+  }
+  if (!ok || t.above || t.below || t.outside) return t;
+  t.accepted = true;
+  out.stress = sig;
+  out.overstress = phi;
+  out.active = mask;
+  if (want_Q || sensitivity) {
+    // Q = I - Gm M^-1 As, M = A + kappa 1 1^T, kappa = d phi / d Lambda = eta / Phi'(phi)
+    T kappa = T(0);
+    if (eta > T(0)) {
+      const T d = inel.overstress_derivative(phi);
+      kappa = d > T(0) ? eta / d : eta / std::numeric_limits<T>::epsilon();
+    }
+    Eigen::Matrix<T, 4, 4> M;
+    for (int r = 0; r < k; ++r)
+      for (int c = 0; c < k; ++c) M(r, c) = A_saved(r, c) + kappa;
+    if constexpr (sensitivity) { // M dlambda = df/dq, d sigma/dq = -sum Dg dlambda
+      constexpr int nq = decltype(sens->stress_by_internal)::ColsAtCompileTime;
+      const auto dfdq = sens->part_derivatives(sig);
+      Eigen::Matrix<T, 4, 4> Mq = M;
+      Eigen::Matrix<T, 4, nq> L;
+      for (int r = 0; r < k; ++r) L.row(r) = dfdq.row(idx[r]);
+      sens->stress_by_internal.setZero();
+      if (small_solve<T, 4, nq>(Mq, L, k, nq))
+        for (int r = 0; r < k; ++r) sens->stress_by_internal -= s.Dg[idx[r]] * L.row(r);
+    }
+    if (want_Q) {
+      Eigen::Matrix<T, 4, 3> X;
+      for (int r = 0; r < k; ++r) X.row(r) = s.a[idx[r]].transpose();
+      if (small_solve<T, 4, 3>(M, X, k, 3)) {
+        Mat3<T> Q = Mat3<T>::Identity();
+        for (int r = 0; r < k; ++r) Q -= s.Dg[idx[r]] * X.row(r);
+        out.Q = Q;
+      }
+    }
+  }
+  return t;
+}
 
 /// Return to the planes of Y (no smooth part), trial principal stresses sorted.
 template <class Y, class Inelastic, class T, class Sens = NoSensitivity>
@@ -27,103 +179,18 @@ PrincipalReturn<T> return_to_planes(const Y& y, const Inelastic& inel, const Vec
   constexpr int n = Y::plane_count;
   static_assert(n <= max_plane_return_surfaces,
                 "ImplicitReturn: a surface of planes alone may have at most 16 planes (max_plane_return_surfaces)");
-  std::array<Vec3<T>, n> a, Dg;
-  std::array<T, n> f;
-  T scale = trial.cwiseAbs().maxCoeff();
-  for (int i = 0; i < n; ++i) {
-    const auto p = yield_traits<Y>::plane(y, i);
-    a[i] = p.normal;
-    Dg[i] = De * p.flow;
-    f[i] = p.normal.dot(trial) - p.offset;
-    scale = std::max(scale, std::abs(p.offset));
-  }
-  const T tol_f = T(256) * std::numeric_limits<T>::epsilon() * scale;
-  const T dmax = De.cwiseAbs().maxCoeff();
-  const T tol_l = tol_f / dmax;
+  const auto s = plane_set(y, trial, De);
+  const T tol_f = s.tol_f;
   PrincipalReturn<T> out;
   out.stress = trial;
-  if (*std::max_element(f.begin(), f.end()) <= tol_f) return out; // on the surface to rounding: no flow
+  if (*std::max_element(s.f.begin(), s.f.end()) <= tol_f) return out; // on the surface to rounding: no flow
   static constexpr auto order = active_set_order<n>();
-  const unsigned violated = violated_mask(f, tol_f, n);
-  for (int pass = 0; pass < 2; ++pass) {
-    for (const unsigned mask : order) {
-      if (!tried_in_pass(mask, violated, pass)) continue;
-      if (!yield_traits<Y>::plausible_active_set(mask)) continue;
-      ++out.work.active_sets;
-      int idx[max_active_surfaces], k = 0;
-      for (int i = 0; i < n; ++i)
-        if (mask & (1u << i)) idx[k++] = i;
-      Eigen::Matrix<T, 4, 4> A;
-      Eigen::Matrix<T, 4, 2> B;
-      for (int r = 0; r < k; ++r) {
-        for (int c = 0; c < k; ++c) A(r, c) = a[idx[r]].dot(Dg[idx[c]]);
-        B(r, 0) = f[idx[r]];
-        B(r, 1) = T(1);
-      }
-      const Eigen::Matrix<T, 4, 4> A_saved = A;
-      T growth = T(1);
-      if (!small_solve<T, 4, 2>(A, B, k, 2, &growth)) continue;
-      T u = 0, w = 0;
-      for (int r = 0; r < k; ++r) {
-        u += B(r, 0);
-        w += B(r, 1);
-      }
-      if (!(u > T(0)) || !(w > T(0))) continue;
-      const T phi = solve_overstress(inel, eta, u, w, tol_f, out.work.newton_iterations);
-      T lam[4];
-      bool ok = true;
-      Vec3<T> sig = trial;
-      for (int r = 0; r < k; ++r) {
-        lam[r] = B(r, 0) - phi * B(r, 1);
-        if (lam[r] < -tol_l) ok = false;
-        sig -= lam[r] * Dg[idx[r]];
-      }
-      // the planes describe the surface near the sorted sextant: the order must survive the return,
-      // to the solve's rounding (nearly parallel planes, phi -> 90 deg, amplify it at their edges)
-      const T tol_order = tol_f * growth;
-      if (!ok || sig[0] < sig[1] - tol_order || sig[1] < sig[2] - tol_order) continue;
-      for (int i = 0; i < n && ok; ++i)
-        if (!(mask & (1u << i))) {
-          const auto p = yield_traits<Y>::plane(y, i);
-          if (p.normal.dot(sig) - p.offset > phi + tol_f) ok = false;
-        }
-      if (!ok) continue;
-      out.stress = sig;
-      out.overstress = phi;
-      out.active = mask;
-      if (want_Q || sensitivity) {
-        // Q = I - Gm M^-1 As, M = A + kappa 1 1^T, kappa = d phi / d Lambda = eta / Phi'(phi)
-        T kappa = T(0);
-        if (eta > T(0)) {
-          const T d = inel.overstress_derivative(phi);
-          kappa = d > T(0) ? eta / d : eta / std::numeric_limits<T>::epsilon();
-        }
-        Eigen::Matrix<T, 4, 4> M = A_saved;
-        for (int r = 0; r < k; ++r)
-          for (int c = 0; c < k; ++c) M(r, c) += kappa;
-        if constexpr (sensitivity) { // M dlambda = df/dq, d sigma/dq = -sum Dg dlambda
-          constexpr int nq = decltype(sens->stress_by_internal)::ColsAtCompileTime;
-          const auto dfdq = sens->part_derivatives(sig);
-          Eigen::Matrix<T, 4, 4> Mq = M;
-          Eigen::Matrix<T, 4, nq> L;
-          for (int r = 0; r < k; ++r) L.row(r) = dfdq.row(idx[r]);
-          sens->stress_by_internal.setZero();
-          if (small_solve<T, 4, nq>(Mq, L, k, nq))
-            for (int r = 0; r < k; ++r) sens->stress_by_internal -= Dg[idx[r]] * L.row(r);
-        }
-        if (want_Q) {
-          Eigen::Matrix<T, 4, 3> X;
-          for (int r = 0; r < k; ++r) X.row(r) = a[idx[r]].transpose();
-          if (small_solve<T, 4, 3>(M, X, k, 3)) {
-            Mat3<T> Q = Mat3<T>::Identity();
-            for (int r = 0; r < k; ++r) Q -= Dg[idx[r]] * X.row(r);
-            out.Q = Q;
-          }
-        }
-      }
-      return out;
-    }
-  }
+  const unsigned violated = violated_mask(s.f, tol_f, n);
+  for (int pass = 0; pass < 2; ++pass)
+    for (const unsigned mask : order)
+      if (tried_in_pass(mask, violated, pass) && yield_traits<Y>::plausible_active_set(mask) &&
+          try_plane_set(s, inel, eta, trial, mask, want_Q, out, sens).accepted)
+        return out;
   // The apex: no active set of the sextant planes is consistent when the volumetric part of the
   // return dominates (non-associated flow, or a trial far beyond the apex): the return is
   // hydrostatic, p = p_tr - K tr(g) Lambda with f_0(p, p, p) = phi, Phi(phi) = eta Lambda.
