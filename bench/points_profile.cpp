@@ -2,6 +2,7 @@
 // Google Benchmark so that callgrind sees one loop per variant and nothing else:
 //   cmake --build build/release --target icefrac-points-profile   (points_profile below is that binary)
 //   bench/points_profile.sh build/release/bench/icefrac-points-profile    (callgrind: instructions per point of each variant)
+//     (eigen_floor: the trial, the cone check, principal() and the rebuild alone, the sharp update's floor)
 //   taskset -c 1 ./points_profile time             (ns per point and the ratio to computeDirect, one run)
 //   ./points_profile hist                           (Newton iterations of the rounded return per plastic point)
 // The batch is bench_material.cpp's (mc_batch, 1024 points: 40 % elastic, 30 % plastic, 30 % corners),
@@ -42,6 +43,23 @@ template <class M> __attribute__((noinline)) void run_material(const M& mat, con
   sink = acc;
 }
 
+/// The floor of a sharp update that keeps the trial eigenvectors: the trial stress, the cone
+/// check, the eigen-solve with directions and the rebuild, no return (what the sharp update
+/// cannot avoid at its plastic points).
+template <class Y, class E> __attribute__((noinline)) void run_eigen_floor(const Y& y, const E& el, const bench::McBatch<T>& b) {
+  double acc = 0;
+  for (size_t i = 0; i < b.stress.size(); ++i) {
+    const Sym6<T> trial = b.stress[i] + el.stress_increment(b.increment[i]);
+    if (yield_traits<Y>::upper_bound(y, trial) <= T(0)) {
+      acc += trial[0];
+      continue;
+    }
+    const auto pr = principal(trial);
+    acc += from_principal<T>(pr.values, pr.directions)[0];
+  }
+  sink = acc;
+}
+
 __attribute__((noinline)) void run_compute_direct(const bench::McBatch<T>& b) {
   double acc = 0;
   for (size_t i = 0; i < b.stress.size(); ++i) {
@@ -64,6 +82,7 @@ int main(int argc, char** argv) {
   const char* what = argc > 1 ? argv[1] : "";
   auto variant = [&](const char* v) {
     if (!std::strcmp(v, "eigen")) run_compute_direct(b);
+    else if (!std::strcmp(v, "eigen_floor")) run_eigen_floor(sharp, el, b);
     else if (!std::strcmp(v, "sharp")) run_material(ms, b, false);
     else if (!std::strcmp(v, "sharp_tangent")) run_material(ms, b, true);
     else if (!std::strcmp(v, "rounded")) run_material(mr, b, false);
@@ -73,16 +92,16 @@ int main(int argc, char** argv) {
   };
   if (variant(what)) return 0;
   if (!std::strcmp(what, "time")) {
-    const char* names[] = {"eigen", "sharp", "sharp_tangent", "rounded", "rounded_tangent"};
-    double best[5] = {1e30, 1e30, 1e30, 1e30, 1e30};
+    const char* names[] = {"eigen", "eigen_floor", "sharp", "sharp_tangent", "rounded", "rounded_tangent"};
+    double best[6] = {1e30, 1e30, 1e30, 1e30, 1e30, 1e30};
     for (int rep = 0; rep < 30; ++rep) // interleaved, best of 30: the machine's load cancels in the ratios
-      for (int v = 0; v < 5; ++v) {
+      for (int v = 0; v < 6; ++v) {
         const auto t0 = std::chrono::steady_clock::now();
         for (int k = 0; k < 20; ++k) variant(names[v]);
         const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / (20.0 * 1024);
         best[v] = std::min(best[v], ns);
       }
-    for (int v = 0; v < 5; ++v) std::printf("%-16s %8.1f ns  %5.2fx computeDirect\n", names[v], best[v], best[v] / best[0]);
+    for (int v = 0; v < 6; ++v) std::printf("%-16s %8.1f ns  %5.2fx computeDirect\n", names[v], best[v], best[v] / best[0]);
     return 0;
   }
   if (!std::strcmp(what, "hist")) {
@@ -98,6 +117,6 @@ int main(int argc, char** argv) {
       if (h[i]) std::printf("%d: %d\n", i, h[i]);
     return 0;
   }
-  std::fprintf(stderr, "usage: %s eigen|sharp|sharp_tangent|rounded|rounded_tangent|time|hist\n", argv[0]);
+  std::fprintf(stderr, "usage: %s eigen|eigen_floor|sharp|sharp_tangent|rounded|rounded_tangent|time|hist\n", argv[0]);
   return 2;
 }

@@ -4,7 +4,7 @@
 # (default: every variant of points_profile.cpp; bench/batch_profile.sh passes batch_profile's)
 bin=${1:?usage: points_profile.sh <profile binary> [variant ...]}
 shift
-[ $# -gt 0 ] || set -- eigen sharp sharp_tangent rounded rounded_tangent
+[ $# -gt 0 ] || set -- eigen eigen_floor sharp sharp_tangent rounded rounded_tangent
 for v in "$@"; do
   out=$(mktemp)
   valgrind --tool=callgrind --callgrind-out-file="$out" --collect-atstart=no --toggle-collect='*run_*' "$bin" "$v" >/dev/null 2>&1
