@@ -78,6 +78,16 @@ constexpr bool tried_in_pass(unsigned mask, unsigned violated, int pass) noexcep
   return pass == 0 ? all_violated : (any_violated && !all_violated);
 }
 
+/// The enumeration of active sets, once for every return: the masks of active_set_order in two
+/// passes (tried_in_pass), those the surface allows, until try_set(mask) accepts one (true).
+template <class Y, int n, class TrySet> bool for_each_active_set(unsigned violated, TrySet&& try_set) noexcept {
+  static constexpr auto order = active_set_order<n>();
+  for (int pass = 0; pass < 2; ++pass)
+    for (const unsigned mask : order)
+      if (tried_in_pass(mask, violated, pass) && yield_traits<Y>::plausible_active_set(mask) && try_set(mask)) return true;
+  return false;
+}
+
 /// D in principal space: (K - 2G/3) 1 1^T + 2G I.
 template <class T> Mat3<T> principal_stiffness(T K, T G) noexcept {
   Mat3<T> D = Mat3<T>::Constant(K - T(2) * G / T(3));

@@ -184,13 +184,10 @@ PrincipalReturn<T> return_to_planes(const Y& y, const Inelastic& inel, const Vec
   PrincipalReturn<T> out;
   out.stress = trial;
   if (*std::max_element(s.f.begin(), s.f.end()) <= tol_f) return out; // on the surface to rounding: no flow
-  static constexpr auto order = active_set_order<n>();
-  const unsigned violated = violated_mask(s.f, tol_f, n);
-  for (int pass = 0; pass < 2; ++pass)
-    for (const unsigned mask : order)
-      if (tried_in_pass(mask, violated, pass) && yield_traits<Y>::plausible_active_set(mask) &&
-          try_plane_set(s, inel, eta, trial, mask, want_Q, out, sens).accepted)
-        return out;
+  if (for_each_active_set<Y, n>(violated_mask(s.f, tol_f, n), [&](unsigned mask) {
+        return try_plane_set(s, inel, eta, trial, mask, want_Q, out, sens).accepted;
+      }))
+    return out;
   // The apex: no active set of the sextant planes is consistent when the volumetric part of the
   // return dominates (non-associated flow, or a trial far beyond the apex): the return is
   // hydrostatic, p = p_tr - K tr(g) Lambda with f_0(p, p, p) = phi, Phi(phi) = eta Lambda.

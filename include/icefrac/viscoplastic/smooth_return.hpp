@@ -176,12 +176,8 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
   std::array<Vec3<T>, mask_count> warm_sig;
   std::array<std::array<T, n>, mask_count> warm_lam; // by surface index, mu = lambda 2G
   std::array<bool, mask_count> warm{};
-  static constexpr auto order = active_set_order<n>();
-  const unsigned violated = violated_mask(f_tr, tol_f, n);
-  for (int pass = 0; pass < 2; ++pass) {
-    for (const unsigned mask : order) {
-      if (!tried_in_pass(mask, violated, pass)) continue;
-      if (!yield_traits<Y>::plausible_active_set(mask)) continue;
+  // one active set's Newton and tests: true when it is accepted (out filled)
+  auto try_set = [&](unsigned mask) {
       ++out.work.active_sets;
       int idx[max_active_surfaces], k = 0;
       for (int i = 0; i < n; ++i)
@@ -296,7 +292,7 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
         merit = mr.first;
         res = mr.second;
       }
-      if (!converged) continue;
+      if (!converged) return false;
       warm[mask] = true;
       warm_sig[mask] = sig;
       for (int c = 0; c < k; ++c) warm_lam[mask][idx[c]] = lam[c];
@@ -315,7 +311,7 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
           }
           if (fi > phi + tol_f) ok = false;
         }
-      if (!ok) continue;
+      if (!ok) return false;
       out.stress = sig;
       out.overstress = phi;
       out.active = mask;
@@ -336,9 +332,9 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
         sens->stress_by_internal.setZero();
         if (active_set_solve<T, 3 + n, nq>(Jbuf[cur], X, m, nq)) sens->stress_by_internal = X.template topRows<3>();
       }
-      return out;
-    }
-  }
+      return true;
+  };
+  if (for_each_active_set<Y, n>(violated_mask(f_tr, tol_f, n), try_set)) return out;
   // The apex (a = 0 leaves the rounded cone a sharp tip that Newton cannot reach): a hydrostatic
   // return p = p_tr - K tr(g) Lambda with f(p, p, p) = phi, Phi(phi) = eta Lambda.
   {
