@@ -19,6 +19,7 @@ if(ICEFRAC_BUILD_TESTS)
   set(form_elastic_uniaxial checks)
   set(form_rate_independent_tension checks)
   set(form_power_law_explicit_tension checks)
+  set(form_softening_compression checks)
   # a run that must exit `code` with `lines` lines on stderr matching every "%%"-separated pattern
   function(point_expect test file code lines expect)
     string(MAKE_C_IDENTIFIER "${test}" out)
@@ -58,6 +59,9 @@ if(ICEFRAC_BUILD_TESTS)
                "check failed: checks\\[1\\]: sigma_zz_pa at time 1 s \\(step 10\\): value 9500000, reference 12788461.54, \\|difference\\| 3.29e\\+06 > tolerance 1.28e-05")
   point_expect("point: check fails on a wrong reference CSV" ${CMAKE_CURRENT_SOURCE_DIR}/bad/wrong_reference.json 3 1
                "check failed: checks\\[1\\]: eps_xx at time 1 s \\(step 10\\): value -0.0003, reference -0.00025")
+  # the softening check compares every row that has flowed: unloading leaves the edge and fails it
+  point_expect("point: softening check fails off the edge" ${CMAKE_CURRENT_SOURCE_DIR}/bad/wrong_softening.json 3 1
+               "check failed: checks\\[1\\]: sigma_zz_pa at time 2 s \\(step 60\\): value -2179263.862, reference -3129263.862")
   # path.gp names the files beside it: gnuplot redraws path.png from inside the run folder
   find_program(GNUPLOT gnuplot)
   if(GNUPLOT)
@@ -80,4 +84,14 @@ if(ICEFRAC_BUILD_TESTS)
   bad_path(old_fluidity_key 1 "old_fluidity_key.json:3: material.gamma_per_MPa_s: renamed gamma_per_Pa_s.*1e-6")
   bad_path(non_finite 2 "non_finite.json:3: material.nu: must be a finite number, got NaN%%non_finite.json:7: stages\\[2\\]\\.strain\\.zz: must be a finite number, got 1e400")
   bad_path(out_of_range 4 "out_of_range.json:5: stages\\[1\\]\\.strain\\.zz: -1e\\+?10 is out of range \\[-1, 1\\]%%out_of_range.json:6: stages\\[2\\]\\.stress\\.zz: -1e\\+?12 is out of range \\[-1e10, 1e10\\] Pa%%out_of_range.json:7: stages\\[3\\]\\.end_time: 1e\\+?300 is out of range \\[0, 1e9\\] s%%out_of_range.json:7: stages\\[3\\]\\.strian: unknown key")
+  # the hardening block: each kind of mistake at its key, the kernels' range checks included
+  bad_path(hardening_unknown_curve 1 "hardening_unknown_curve.json:4: material\\.hardening\\.curve: \"cubic\" is not one of exponential, linear, tabulated")
+  bad_path(hardening_missing_key 1 "hardening_missing_key.json:4: material\\.hardening\\.kappa_scale: missing")
+  bad_path(hardening_wrong_type 1 "hardening_wrong_type.json:5: material\\.hardening\\.modulus: must be a finite number, got \"-5e7\"")
+  bad_path(hardening_foreign_key 1 "hardening_foreign_key.json:5: material\\.hardening\\.bound: not a parameter with \"curve\": \"exponential\"")
+  bad_path(hardening_range 1 "hardening_range.json:5: material\\.hardening\\.bound: .*'bound' = 2000000 is outside the valid range \\[0, initial\\] Pa when softening")
+  bad_path(hardening_table_range 5 "hardening_table_range.json:3: material\\.c: not with a tabulated \"hardening\"%%hardening_table_range.json:5: material\\.hardening\\.points\\[1\\]: .*'kappa' = 0.001 .*0 for the first point%%hardening_table_range.json:8: material\\.hardening\\.points\\[4\\]: .*strictly increasing%%hardening_table_range.json:9: material\\.hardening\\.points\\[5\\]: .*'c' = -1 is outside the valid range%%hardening_table_range.json:10: material\\.hardening\\.points\\[6\\]: expected a point \\[kappa, c\\]")
+  bad_path(hardening_too_many_points 1 "hardening_too_many_points.json:5: material\\.hardening\\.points: 17 points, at most 16")
+  bad_path(hardening_sharp_only 3 "hardening_sharp_only.json:4: material\\.corners: \"rounded\" cannot harden%%hardening_sharp_only.json:5: material\\.sigma_T: not with \"hardening\"%%hardening_sharp_only.json:6: material\\.overstress: \"power\" not with \"hardening\"")
+  bad_path(softening_check 2 "softening_check.json:8: checks\\[1\\]\\.tolerance: .*give relative_tolerance alone%%softening_check.json:7: checks\\[1\\]\\.softening: .*needs material\\.hardening and material\\.flow \"rate_independent\"")
 endif()

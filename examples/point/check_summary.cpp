@@ -194,6 +194,7 @@ int check(const json& j, const std::string& form) {
   const json& stages = at(input, "stages");
   const json& fin = at(j, "final");
   if (m.model != "mohr_coulomb" || m.psi_deg != m.phi_deg) throw Failure("the closed forms are for associated Mohr-Coulomb");
+  if (m.hardening) throw Failure("the closed forms are for a fixed cohesion (a hardening file holds its own softening check)");
   if (m.rate_independent || m.power_law || m.explicit_euler)
     throw Failure("the closed forms are for Perzyna flow with Phi = F by the implicit return");
   if (input.contains("initial_stress")) throw Failure("the closed forms start from zero stress");

@@ -13,6 +13,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <variant>
 #include <vector>
 
 namespace icefrac::point {
@@ -77,15 +78,18 @@ struct CheckResult {
   std::string note; ///< why nothing could be compared (a time the run did not reach)
 };
 
-/// Evaluates the checks on the history (one row per step, step 0 first).
+/// Evaluates the checks on the history (one row per step, step 0 first) of a run of `material`.
 class CheckRunner {
 public:
-  CheckRunner(const Table& history, std::map<const CheckSpec*, Table> references) : h_(history), refs_(std::move(references)) {}
+  CheckRunner(const Table& history, std::map<const CheckSpec*, Table> references, const MaterialSpec& material)
+      : h_(history), refs_(std::move(references)), m_(material) {}
 
   CheckResult run(const CheckSpec& c) const {
     CheckResult r;
     r.spec = &c;
-    if (!c.from_file) {
+    if (!c.softening.empty()) {
+      softening(r, c);
+    } else if (!c.from_file) {
       if (c.at_step) compare(r, c, c.column, *c.at_step, std::nullopt, c.value);
       else compare(r, c, c.column, -1, c.at_time, c.value);
     } else {
@@ -105,6 +109,31 @@ public:
 private:
   const Table& h_;
   std::map<const CheckSpec*, Table> refs_;
+  const MaterialSpec& m_;
+
+  /// Rate-independent uniaxial compression along an axis past the peak of a softening
+  /// Mohr-Coulomb (the other normal stresses held at 0). The stress sits on the triaxial-
+  /// compression edge, sigma_1 = sigma_2 = 0 > sigma_3 the axial stress, where both planes flow
+  /// alike, lambda each:
+  ///   d eps_p = lambda ((1 + sin psi)/2, (1 + sin psi)/2, -(1 - sin psi)),   kappa = rho lambda,
+  ///   rho = sqrt(2/3) |((1 + sin psi)/2, (1 + sin psi)/2, -(1 - sin psi))|,
+  /// and F = 0 on the edge: -(1 - sin phi)/2 sigma_3 = c(kappa) cos phi. So at every row that
+  /// has flowed (kappa > 0) two closed forms hold: sigma_3 = -2 c(kappa) cos(phi)/(1 - sin(phi))
+  /// at the row's kappa (the curve and the surface), and kappa = rho |eps_p,axial| / (1 - sin psi)
+  /// (kappa's evolution against the flow direction); both are compared.
+  void softening(CheckResult& r, const CheckSpec& c) const {
+    const T sin_phi = std::sin(deg(m_.phi_deg)), cos_phi = std::cos(deg(m_.phi_deg)), sin_psi = std::sin(deg(m_.psi_deg));
+    const T a = (1 + sin_psi) / 2, b = 1 - sin_psi, rho = std::sqrt(T(2) / 3 * (2 * a * a + b * b));
+    const int kk = h_.index("kappa"), ke = h_.index("eps_p_" + c.softening);
+    for (std::size_t n = 0; n < h_.rows.size(); ++n) {
+      const T kappa = h_.rows[n][std::size_t(kk)];
+      if (!(kappa > 0)) continue;
+      const T cohesion = std::visit([&](const auto& curve) { return curve.value(kappa); }, *m_.hardening);
+      compare(r, c, "sigma_" + c.softening + "_pa", int(n), std::nullopt, -2 * cohesion * cos_phi / (1 - sin_phi));
+      compare(r, c, "kappa", int(n), std::nullopt, rho * std::abs(h_.rows[n][std::size_t(ke)]) / b);
+    }
+    if (r.compared == 0) unreached(r, "no row flowed (kappa is 0 at every step)");
+  }
 
   /// The history's value of `col` at a step, or at a time: the last row at that time if there is
   /// one (a stage of zero duration repeats its start time), else linear between the rows around it.
@@ -162,7 +191,9 @@ inline std::string describe(const CheckResult& r) {
 inline nlohmann::json to_json(const CheckResult& r) {
   nlohmann::json j;
   j["check"] = r.spec->where;
-  j["kind"] = r.spec->from_file ? "reference " + r.spec->reference : std::string(r.spec->at_step ? "at_step" : "at_time");
+  j["kind"] = !r.spec->softening.empty() ? "softening " + r.spec->softening
+              : r.spec->from_file         ? "reference " + r.spec->reference
+                                          : std::string(r.spec->at_step ? "at_step" : "at_time");
   j["passed"] = r.passed;
   j["points_compared"] = r.compared;
   if (!r.note.empty()) j["note"] = r.note;

@@ -12,6 +12,7 @@
 #include <icefrac/material.hpp>
 #include <icefrac/viscoplastic/perzyna.hpp>
 #include <icefrac/yield/mohr_coulomb.hpp>
+#include <icefrac/yield/softening_mohr_coulomb.hpp>
 #include <icefrac/yield/tension_cutoff.hpp>
 #include <scene/output.hpp>
 
@@ -46,7 +47,8 @@ constexpr const char* default_path = R"json({
   "plot": {"x": "eps_zz", "y": "sigma_zz_pa"}
 })json";
 
-const std::vector<std::string> columns = [] {
+/// history.csv's columns; `kappa`, the hardening surface's internal variable, when the material hardens.
+std::vector<std::string> history_columns(bool hardens) {
   std::vector<std::string> c{"step", "stage", "time_s"};
   for (const char* n : component_names) c.push_back(std::string("eps_") + n);
   for (const char* n : component_names) c.push_back(std::string("sigma_") + n + "_pa");
@@ -55,8 +57,9 @@ const std::vector<std::string> columns = [] {
   // appended after the columns of earlier versions (whose numbers stay): the internal variables
   for (const char* n : component_names) c.push_back(std::string("eps_p_") + n);
   c.push_back("dissipation_j_m3");
+  if (hardens) c.push_back("kappa");
   return c;
-}();
+}
 
 /// path.png by gnuplot (path.gp beside it: `cd <out> && gnuplot path.gp` redraws it); path.svg
 /// when gnuplot is missing or fails.
@@ -65,7 +68,7 @@ fs::path plot(const fs::path& dir, int px, int py, const std::string& title, con
   return scene::plot_csv(dir / "history.csv", px, py, dir / "path", title, xlabel, ylabel, sx, sy);
 }
 
-int column_of(const std::string& name) {
+int column_of(const std::vector<std::string>& columns, const std::string& name) {
   for (std::size_t k = 0; k < columns.size(); ++k)
     if (columns[k] == name) return int(k) + 1;
   return 0;
@@ -73,7 +76,9 @@ int column_of(const std::string& name) {
 
 /// Calls f with the composed material the spec names: elastic, or Mohr-Coulomb (sharp or
 /// Abbo-Sloan rounded), with or without the Rankine cut-off, rate-independent or Perzyna (Phi = F
-/// or the normalized power law), by ImplicitReturn or ExplicitEuler (Perzyna only).
+/// or the normalized power law), by ImplicitReturn or ExplicitEuler (Perzyna only); or the sharp
+/// softening Mohr-Coulomb with one of the three curves, rate-independent or Perzyna with Phi = F.
+/// Every composition here is compiled: path_file.hpp refuses the rest, which are left out.
 template <class F> int with_material(const MaterialSpec& m, F&& f) {
   const auto el = IsotropicElastic<T>::from_young_poisson(m.young, m.poisson);
   if (m.model == "elastic") return f(Material(el));
@@ -85,9 +90,13 @@ template <class F> int with_material(const MaterialSpec& m, F&& f) {
   };
   auto flow_on = [&](const auto& surface) {
     if (m.rate_independent) return with_scheme(RateIndependent(surface));
-    if (m.power_law) return with_scheme(Perzyna(surface, m.gamma, NormalizedPowerLaw<T>(m.F0, m.exponent)));
+    if constexpr (!hardening_traits<std::decay_t<decltype(surface)>>::hardens)
+      if (m.power_law) return with_scheme(Perzyna(surface, m.gamma, NormalizedPowerLaw<T>(m.F0, m.exponent)));
     return with_scheme(Perzyna(surface, m.gamma));
   };
+  if (m.hardening)
+    return std::visit([&](const auto& c) { return flow_on(SofteningMohrCoulomb<T, std::decay_t<decltype(c)>>(c, deg(m.phi_deg), deg(m.psi_deg))); },
+                      *m.hardening);
   auto cutoff_on = [&](const auto& surface) {
     if (m.sigma_T) return flow_on(WithTensionCutoff(surface, *m.sigma_T));
     return flow_on(surface);
@@ -149,12 +158,14 @@ int main(int argc, char** argv) {
     return 0;
   }
   PathFile p;
+  std::vector<std::string> columns;
   int px = 0, py = 0;
   std::map<const CheckSpec*, Table> references;
   try {
-    p = path_file.empty() ? parse_path(default_path, "(default path)", columns) : read_path(path_file, columns);
-    px = column_of(p.plot_x);
-    py = column_of(p.plot_y);
+    p = path_file.empty() ? parse_path(default_path, "(default path)", history_columns(true)) : read_path(path_file, history_columns(true));
+    columns = history_columns(p.material.hardening.has_value());
+    px = column_of(columns, p.plot_x);
+    py = column_of(columns, p.plot_y);
     const fs::path folder = path_file.empty() ? fs::path(".") : fs::path(path_file).parent_path();
     for (const auto& c : p.checks)
       if (c.from_file) references.emplace(&c, read_reference(folder / c.reference, c, path_file));
@@ -165,6 +176,8 @@ int main(int argc, char** argv) {
   try {
     return with_material(p.material, [&](const auto& mat) {
       using M = std::decay_t<decltype(mat)>;
+      constexpr bool hardens = M::State::internal_count > 0; // kappa, SofteningMohrCoulomb's one internal variable
+      static_assert(M::State::internal_count <= 1, "history.csv has one internal-variable column, kappa");
       const LoadingPath<T> path(p.stages);
       typename M::State s0;
       s0.stress = p.initial_stress;
@@ -198,12 +211,14 @@ int main(int argc, char** argv) {
         dissipation += T(0.5) * (sig_prev + r.state.stress).dot(r.state.plastic_strain - ep_prev); // Mandel: the tensor contraction
         sig_prev = r.state.stress;
         ep_prev = r.state.plastic_strain;
-        // the new columns at 17 digits, the round trip of a double: icefrac-point-check recomputes the
-        // dissipation increments from them (the earlier columns keep their 10 digits)
+        // the new columns (and kappa) at 17 digits, the round trip of a double: icefrac-point-check
+        // recomputes the dissipation increments from them (the earlier columns keep their 10 digits)
         const Sym6<T> ep = tensor_components(r.state.plastic_strain);
         csv << std::setprecision(17);
         for (int i = 0; i < 6; ++i) csv << ',' << ep[i];
-        csv << ',' << dissipation << std::setprecision(10) << '\n';
+        csv << ',' << dissipation;
+        if constexpr (hardens) csv << ',' << r.state.internal[0];
+        csv << std::setprecision(10) << '\n';
         std::vector<T> row{T(r.step), T(r.stage + 1), r.time};
         for (int i = 0; i < 6; ++i) row.push_back(eps[i]);
         for (int i = 0; i < 6; ++i) row.push_back(sig[i]);
@@ -213,6 +228,7 @@ int main(int argc, char** argv) {
           row.push_back(v);
         for (int i = 0; i < 6; ++i) row.push_back(ep[i]);
         row.push_back(dissipation);
+        if constexpr (hardens) row.push_back(r.state.internal[0]);
         history.rows.push_back(std::move(row));
         if (tangent && r.step > 0)
           check_tangent(mat, state_prev, r.strain - strain_prev, r.time - time_prev, perturb_tangent, r.step,
@@ -250,6 +266,7 @@ int main(int argc, char** argv) {
       const Sym6<T> ep = tensor_components(last.state.plastic_strain);
       for (int i = 0; i < 6; ++i) j["final"]["eps_p_" + std::string(component_names[std::size_t(i)])] = ep[i];
       j["final"]["dissipation_j_m3"] = dissipation;
+      if constexpr (hardens) j["final"]["kappa"] = last.state.internal[0];
       j["q_max_pa"] = x.q_max;
       j["p_at_q_max_pa"] = x.p_at_q_max;
       j["newton_iterations_max"] = x.newton_max;
@@ -257,7 +274,7 @@ int main(int argc, char** argv) {
       j["wall_time_s"] = wall;
       // the path file's checks, and the tangent check
       bool checks_ok = true;
-      const CheckRunner runner(history, references);
+      const CheckRunner runner(history, references, p.material);
       j["checks"] = nlohmann::json::array();
       for (const auto& c : p.checks) {
         const CheckResult cr = runner.run(c);

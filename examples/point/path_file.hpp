@@ -9,6 +9,7 @@
 // and hands to nlohmann as null so that the rest of the file is still checked.
 #include <icefrac/core/angle.hpp>
 #include <icefrac/material/point_driver.hpp>
+#include <icefrac/yield/hardening_curve.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -18,11 +19,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <variant>
 #include <vector>
 
 namespace icefrac::point {
@@ -38,6 +42,12 @@ struct PathFileError : std::runtime_error {
 /// total strain beyond 1, ice no stress beyond 10 GPa (its own Young's modulus; its strengths are
 /// MPa), and 1e9 s is 32 years of loading.
 inline constexpr T max_strain = 1, max_stress = 1e10, max_time = 1e9;
+
+/// The cohesion's curve against kappa, the equivalent plastic strain (README.md, "Hardening").
+using HardeningSpec = std::variant<LinearHardening<T>, ExponentialHardening<T>, TabulatedHardening<T>>;
+
+/// TabulatedHardening's capacity: the most points a table may have.
+inline constexpr std::size_t max_table_points = 16;
 
 /// The material a path file asks for: every composition the library offers built-in.
 struct MaterialSpec {
@@ -56,6 +66,8 @@ struct MaterialSpec {
   T F0 = 1e6, exponent = 1;      ///< its reference overstress [Pa] and exponent N [-]
   bool explicit_euler = false;   ///< ExplicitEuler instead of ImplicitReturn
   int substeps = 1, max_substeps = 100000; ///< ExplicitEuler's
+  /// SofteningMohrCoulomb's cohesion c(kappa) (sharp corners, no cut-off, Phi = F); none if absent
+  std::optional<HardeningSpec> hardening;
 };
 
 /// One reference check (README.md, "Checks"): a value at a step or a time, or the columns of a
@@ -64,6 +76,7 @@ struct MaterialSpec {
 struct CheckSpec {
   std::string where;                 ///< "checks[2]", for the messages
   bool from_file = false;            ///< a reference CSV, not one value
+  std::string softening;             ///< softening check: the compression axis ("zz"), else empty
   std::optional<int> at_step;        ///< point check: at this step ...
   std::optional<T> at_time;          ///< ... or at this time [s], interpolated linearly between rows
   std::string column;                ///< point check: the history.csv column
@@ -311,12 +324,109 @@ inline void components(Diagnostics& d, const nlohmann::json& j, const std::strin
   }
 }
 
+/// A TabulatedHardening through run-time points (its constructor takes an initializer list):
+/// one constructor call per table size N, 1 <= p.size() <= max_table_points.
+template <std::size_t N = 1> TabulatedHardening<T> table_of(const std::vector<std::pair<T, T>>& p) {
+  if constexpr (N < max_table_points)
+    if (p.size() != N) return table_of<N + 1>(p);
+  return [&]<std::size_t... I>(std::index_sequence<I...>) { return TabulatedHardening<T>({p[I]...}); }(std::make_index_sequence<N>{});
+}
+
+/// material.hardening: the curve c(kappa), built here so that the kernels' own range checks
+/// (ParameterError) are reported at the key they concern; the initial cohesion of "linear" and
+/// "exponential" is material.c, a table's is its first point.
+inline std::optional<HardeningSpec> hardening(Diagnostics& d, const nlohmann::json& j, const std::string& w, T cohesion) {
+  const std::map<std::string, std::set<std::string>> keys{
+      {"linear", {"modulus", "bound"}}, {"exponential", {"residual", "kappa_scale"}}, {"tabulated", {"points"}}};
+  if (!object(d, j, w, {"curve", "modulus", "bound", "residual", "kappa_scale", "points"})) return std::nullopt;
+  if (!j.contains("curve")) {
+    d.error(at(w, "curve"), "missing (\"linear\", \"exponential\" or \"tabulated\")");
+    return std::nullopt;
+  }
+  const auto curve = string(d, j.at("curve"), at(w, "curve"), {"linear", "exponential", "tabulated"});
+  if (!curve) return std::nullopt;
+  const std::string with = "with \"curve\": \"" + *curve + "\"";
+  for (const auto& [k, v] : j.items())
+    if (k != "curve" && !keys.at(*curve).count(k)) d.error(at(w, k), "not a parameter " + with + " (expected " + join(keys.at(*curve)) + ")");
+  const auto required = [&](const char* k, const std::string& what) -> std::optional<T> {
+    if (j.contains(k)) return number(d, j.at(k), at(w, k));
+    d.error(at(w, k), "missing (" + what + ", required " + with + ")");
+    return std::nullopt;
+  };
+  // the kernel's range check names its parameter: the initial cohesion is material.c
+  const auto built = [&](auto make) -> std::optional<HardeningSpec> {
+    try {
+      return HardeningSpec(make());
+    } catch (const ParameterError& e) {
+      d.error(e.parameter() == "initial" ? std::string("material.c") : at(w, e.parameter()), e.what());
+      return std::nullopt;
+    }
+  };
+  if (*curve == "linear") {
+    const auto modulus = required("modulus", "dc/dkappa [Pa]");
+    std::optional<T> bound; // by default softening ends at c = 0, hardening has no cap
+    if (modulus) bound = *modulus < 0 ? T(0) : std::numeric_limits<T>::infinity();
+    if (j.contains("bound")) bound = number(d, j.at("bound"), at(w, "bound"));
+    if (!modulus || !bound) return std::nullopt;
+    return built([&] { return LinearHardening<T>(cohesion, *modulus, *bound); });
+  }
+  if (*curve == "exponential") {
+    const auto residual = required("residual", "the residual cohesion [Pa]");
+    const auto scale = required("kappa_scale", "the kappa over which 63 % of the change happens [-]");
+    if (!residual || !scale) return std::nullopt;
+    return built([&] { return ExponentialHardening<T>(cohesion, *residual, *scale); });
+  }
+  const std::string wp = at(w, "points");
+  if (!j.contains("points")) {
+    d.error(wp, "missing ([[kappa, c], ...], required " + with + ")");
+    return std::nullopt;
+  }
+  const auto& pts = j.at("points");
+  if (!pts.is_array() || pts.empty()) {
+    d.error(wp, "expected a non-empty array of [kappa, c] points, got " + pts.dump());
+    return std::nullopt;
+  }
+  if (pts.size() > max_table_points) {
+    d.error(wp, std::to_string(pts.size()) + " points, at most " + std::to_string(max_table_points) + " (TabulatedHardening's capacity)");
+    return std::nullopt;
+  }
+  std::vector<std::pair<T, T>> table;
+  bool ok = true;
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    const std::string wk = wp + "[" + std::to_string(k + 1) + "]";
+    const auto& q = pts[k];
+    if (!q.is_array() || q.size() != 2) {
+      d.error(wk, "expected a point [kappa, c] ([-], [Pa]), got " + q.dump());
+      ok = false;
+      continue;
+    }
+    const auto kappa = number(d, q[0], wk + "[1]"), c = number(d, q[1], wk + "[2]");
+    if (!kappa || !c) {
+      ok = false;
+      continue;
+    }
+    // the table's good points so far and this one: the kernel's checks (first kappa 0, kappa
+    // strictly increasing, c a strength) name this point if it breaks them
+    auto longer = table;
+    longer.emplace_back(*kappa, *c);
+    try {
+      (void)table_of(longer);
+      table = std::move(longer);
+    } catch (const ParameterError& e) {
+      d.error(wk, e.what());
+      ok = false;
+    }
+  }
+  if (!ok) return std::nullopt;
+  return HardeningSpec(table_of(table));
+}
+
 inline MaterialSpec material(Diagnostics& d, const nlohmann::json& j) {
   MaterialSpec m;
   const std::string w = "material";
   const std::set<std::string> keys{"model", "E", "nu", "c", "phi_deg", "psi_deg", "corners", "transition_deg", "apex", "sigma_T",
                                    "flow", "gamma_per_Pa_s", "overstress", "F0", "exponent", "integrator", "substeps",
-                                   "max_substeps"};
+                                   "max_substeps", "hardening"};
   if (!j.is_object()) {
     d.error(w, "expected an object, got " + j.dump());
     return m;
@@ -379,6 +489,15 @@ inline MaterialSpec material(Diagnostics& d, const nlohmann::json& j) {
   if (j.contains("substeps")) m.substeps = integer(d, j.at("substeps"), at(w, "substeps"), 1, 10000000, m.substeps);
   if (j.contains("max_substeps")) m.max_substeps = integer(d, j.at("max_substeps"), at(w, "max_substeps"), 1, 100000000, m.max_substeps);
   if (m.explicit_euler && m.max_substeps < m.substeps) d.error(at(w, "max_substeps"), "below substeps");
+  if (j.contains("hardening")) { // SofteningMohrCoulomb: the sharp pyramid, no cut-off, Phi = F
+    const auto& h = j.at("hardening");
+    if (h.is_object() && h.contains("curve") && h.at("curve") == "tabulated")
+      only("c", false, "not with a tabulated \"hardening\": its first point [0, c] is the initial cohesion");
+    if (m.rounded) d.error(at(w, "corners"), "\"rounded\" cannot harden: the softening Mohr-Coulomb is the sharp pyramid (\"sharp\")");
+    only("sigma_T", false, "not with \"hardening\": the tension cut-off takes no hardening surface");
+    if (m.power_law) d.error(at(w, "overstress"), "\"power\" not with \"hardening\", which flows with Phi = F (\"linear\")");
+    m.hardening = hardening(d, h, at(w, "hardening"), m.cohesion);
+  }
   return m;
 }
 
@@ -390,7 +509,8 @@ inline CheckSpec check_spec(Diagnostics& d, const nlohmann::json& j, const std::
                             const std::vector<std::string>& columns) {
   CheckSpec c;
   c.where = w;
-  if (!object(d, j, w, {"at_step", "at_time", "column", "value", "reference", "columns", "match", "tolerance", "relative_tolerance"}))
+  if (!object(d, j, w, {"at_step", "at_time", "column", "value", "reference", "columns", "match", "softening", "tolerance",
+                        "relative_tolerance"}))
     return c;
   c.from_file = j.contains("reference");
   const auto not_here = [&](std::initializer_list<const char*> keys, const std::string& why) {
@@ -402,7 +522,17 @@ inline CheckSpec check_spec(Diagnostics& d, const nlohmann::json& j, const std::
     if (s && !numeric_column(columns, *s)) d.error(where, "\"" + *s + "\" is not a numeric column of history.csv");
     return s.value_or("");
   };
-  if (c.from_file) {
+  if (j.contains("softening")) {
+    // every flowing row against the rate-independent closed form of uniaxial softening (checks.hpp)
+    not_here({"at_step", "at_time", "column", "value", "reference", "columns", "match"},
+             "not a key of a softening check (\"softening\" is given)");
+    not_here({"tolerance"}, "a softening check compares a stress [Pa] and kappa [-]: give relative_tolerance alone");
+    if (!j.contains("relative_tolerance")) d.error(at(w, "relative_tolerance"), "missing (a softening check is relative)");
+    if (const auto s = string(d, j.at("softening"), at(w, "softening"), {"xx", "yy", "zz"})) c.softening = *s;
+    if (!p.material.hardening || !p.material.rate_independent)
+      d.error(at(w, "softening"), "the closed form is rate-independent softening: it needs material.hardening and "
+                                  "material.flow \"rate_independent\"");
+  } else if (c.from_file) {
     not_here({"at_step", "at_time", "column", "value"}, "not a key of a reference check (\"reference\" is given)");
     if (const auto s = string(d, j.at("reference"), at(w, "reference"))) c.reference = *s;
     if (!j.contains("columns") || !j.at("columns").is_array() || j.at("columns").empty())
@@ -426,7 +556,7 @@ inline CheckSpec check_spec(Diagnostics& d, const nlohmann::json& j, const std::
     if (!j.contains("value")) d.error(at(w, "value"), "missing (the expected value)");
     else if (const auto v = number(d, j.at("value"), at(w, "value"))) c.value = *v;
   }
-  if (!j.contains("tolerance") && !j.contains("relative_tolerance"))
+  if (!j.contains("tolerance") && !j.contains("relative_tolerance") && c.softening.empty())
     d.error(at(w, "tolerance"), "missing (give tolerance, relative_tolerance or both)");
   number_or(d, j, "tolerance", w, c.tolerance, 0, HUGE_VAL, "[0, inf)");
   number_or(d, j, "relative_tolerance", w, c.relative_tolerance, 0, HUGE_VAL, "[0, inf)");
@@ -477,6 +607,8 @@ inline PathFile parse_path(const std::string& text, const std::string& label, co
   if (!j.contains("material")) d.error("material", "missing");
   else p.material = material(d, j.at("material"));
   p.material_line = d.line_of("material");
+  std::vector<std::string> cols = columns; // history.csv has its kappa column only when the material hardens
+  if (!p.material.hardening) std::erase(cols, std::string("kappa"));
   const std::string stress_range = "[-1e10, 1e10] Pa", strain_range = "[-1, 1]";
   if (j.contains("initial_stress")) {
     std::array<bool, 6> set{};
@@ -516,16 +648,16 @@ inline PathFile parse_path(const std::string& text, const std::string& label, co
       if (const auto s = string(d, j.at("plot").at("x"), "plot.x")) p.plot_x = *s;
     if (j.at("plot").contains("y"))
       if (const auto s = string(d, j.at("plot").at("y"), "plot.y")) p.plot_y = *s;
-    if (!columns.empty())
+    if (!cols.empty())
       for (const auto& [key, name] : {std::pair{"plot.x", p.plot_x}, std::pair{"plot.y", p.plot_y}})
-        if (std::find(columns.begin(), columns.end(), name) == columns.end())
+        if (std::find(cols.begin(), cols.end(), name) == cols.end())
           d.error(key, "\"" + name + "\" is not a column of history.csv");
   }
   if (j.contains("checks")) {
     if (!j.at("checks").is_array()) d.error("checks", "expected an array of checks");
     else
       for (std::size_t k = 0; k < j.at("checks").size(); ++k)
-        p.checks.push_back(check_spec(d, j.at("checks")[k], "checks[" + std::to_string(k + 1) + "]", p, columns));
+        p.checks.push_back(check_spec(d, j.at("checks")[k], "checks[" + std::to_string(k + 1) + "]", p, cols));
   }
   d.throw_if_any();
   return p;
