@@ -130,6 +130,200 @@ struct Extremes {
   long newton_total = 0;
 };
 
+
+/// What a run leaves for its outputs, whatever the material: history.csv's rows (the status
+/// column apart), the extremes, the tangent check and the outcome. Only drive_point depends on
+/// the material's type: each composition with_material builds compiles the stepping, not the output.
+struct Run {
+  Table history;
+  std::vector<std::string_view> status; ///< the status column
+  std::vector<TangentStage> tangent;    ///< per stage, with --check-tangent
+  Extremes x;
+  bool ok = true;                       ///< the path ran to its end
+  std::string outcome, message;         ///< its Status, and describe()'s sentence
+  int failed_step = -1, steps_total = 0;
+  double wall = 0; ///< [s]
+};
+
+struct Options {
+  std::string path_file, out;
+  bool quiet = false, tangent = false;
+  double perturb_tangent = 0;
+  int px = 0, py = 0; ///< the plot's columns
+};
+
+/// Drives the material along the path file's stages from its initial stress (and that stress's
+/// elastic strain), one history row per step; with --check-tangent, the tangent at every step.
+template <class M> Run drive_point(const M& mat, const PathFile& p, const std::vector<std::string>& columns, const Options& o) {
+  constexpr bool hardens = M::State::internal_count > 0; // kappa, SofteningMohrCoulomb's one internal variable
+  static_assert(M::State::internal_count <= 1, "history.csv has one internal-variable column, kappa");
+  const LoadingPath<T> path(p.stages);
+  typename M::State s0;
+  s0.stress = p.initial_stress;
+  const Sym6<T> e0 = mat.elastic().strain_rate(s0.stress); // the initial stress's elastic strain
+  Run run;
+  run.history.names = columns;
+  run.tangent.resize(p.stages.size());
+  run.steps_total = path.total_steps();
+  auto& x = run.x;
+  // the dissipation, sum over steps of the trapezoid (sigma_n + sigma_n+1)/2 : (eps_p,n+1 - eps_p,n) [J/m^3]
+  T dissipation = 0;
+  Sym6<T> sig_prev = s0.stress, ep_prev = s0.plastic_strain;
+  typename M::State state_prev = s0;
+  Sym6<T> strain_prev = e0;
+  T time_prev = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto outcome = drive(mat, path, s0, e0, [&](const auto& r) {
+    const Sym6<T> eps = tensor_components(r.strain), sig = tensor_components(r.state.stress);
+    const auto inv = invariants(r.state.stress);
+    const T q = std::sqrt(T(3) * inv.J2);
+    dissipation += T(0.5) * (sig_prev + r.state.stress).dot(r.state.plastic_strain - ep_prev); // Mandel: the tensor contraction
+    sig_prev = r.state.stress;
+    ep_prev = r.state.plastic_strain;
+    const Sym6<T> ep = tensor_components(r.state.plastic_strain);
+    std::vector<T> row{T(r.step), T(r.stage + 1), r.time};
+    for (int i = 0; i < 6; ++i) row.push_back(eps[i]);
+    for (int i = 0; i < 6; ++i) row.push_back(sig[i]);
+    for (T v : {inv.I1 / 3, q, to_deg(inv.lode), r.state.equivalent_plastic_strain, T(r.newton_iterations),
+                T(r.material_work.active_sets), T(r.material_work.newton_iterations), T(r.material_work.substeps),
+                std::numeric_limits<T>::quiet_NaN()})
+      row.push_back(v);
+    for (int i = 0; i < 6; ++i) row.push_back(ep[i]);
+    row.push_back(dissipation);
+    if constexpr (hardens) row.push_back(r.state.internal[0]);
+    run.history.rows.push_back(std::move(row));
+    run.status.push_back(to_string(r.status));
+    if (o.tangent && r.step > 0)
+      check_tangent(mat, state_prev, r.strain - strain_prev, r.time - time_prev, o.perturb_tangent, r.step,
+                    run.tangent[std::size_t(r.stage)]);
+    state_prev = r.state;
+    strain_prev = r.strain;
+    time_prev = r.time;
+    x.lo = x.lo.cwiseMin(sig);
+    x.hi = x.hi.cwiseMax(sig);
+    if (q > x.q_max) x.q_max = q, x.p_at_q_max = inv.I1 / 3;
+    x.newton_max = std::max(x.newton_max, r.newton_iterations);
+    x.newton_total += r.newton_iterations;
+  });
+  run.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  run.ok = succeeded(outcome.status);
+  run.outcome = to_string(outcome.status);
+  run.message = describe(outcome);
+  run.failed_step = outcome.failed_step;
+  return run;
+}
+
+/// history.csv: the columns up to status at 10 digits; the internal variables after it (plastic
+/// strain, dissipation, kappa) at 17, the round trip of a double: icefrac-point-check recomputes
+/// the dissipation increments from them.
+void write_history(const fs::path& file, const Run& run) {
+  std::ofstream csv(file);
+  if (!csv) throw std::runtime_error("cannot write " + file.string());
+  const auto& h = run.history;
+  for (std::size_t k = 0; k < h.names.size(); ++k) csv << (k ? "," : "") << h.names[k];
+  csv << '\n';
+  const std::size_t status = std::size_t(h.index("status"));
+  for (std::size_t n = 0; n < h.rows.size(); ++n) {
+    for (std::size_t k = 0; k < h.rows[n].size(); ++k) {
+      if (k) csv << ',';
+      if (k == status) csv << run.status[n];
+      else csv << std::setprecision(k < status ? 10 : 17) << h.rows[n][k];
+    }
+    csv << '\n';
+  }
+}
+
+/// Writes history.csv, summary.json and the plot of a run, holds it against the path file's
+/// checks and the tangent tolerance, and returns the exit code.
+int report(const Run& run, const PathFile& p, const Options& o, const std::map<const CheckSpec*, Table>& references) {
+  const fs::path out(o.out);
+  fs::create_directories(out);
+  write_history(out / "history.csv", run);
+  const auto& x = run.x;
+  const auto& last = run.history.rows.back();
+  const auto col = [&](const std::string& name) { return last[std::size_t(run.history.index(name))]; };
+  const int steps_done = int(col("step"));
+  nlohmann::json j;
+  j["name"] = p.name;
+  j["path_file"] = o.path_file.empty() ? "(default)" : o.path_file;
+  j["status"] = run.outcome;
+  j["message"] = run.message;
+  j["failed_step"] = run.failed_step;
+  j["steps_total"] = run.steps_total;
+  j["steps_done"] = steps_done;
+  j["end_time_s"] = col("time_s");
+  for (int i = 0; i < 6; ++i) {
+    const std::string n = component_names[std::size_t(i)];
+    for (const std::string& c : {"eps_" + n, "sigma_" + n + "_pa", "eps_p_" + n}) j["final"][c] = col(c);
+    j["sigma_min_pa"][n] = x.lo[i];
+    j["sigma_max_pa"][n] = x.hi[i];
+  }
+  for (const char* c : {"eq_plastic_strain", "dissipation_j_m3", "kappa"})
+    if (run.history.index(c) >= 0) j["final"][c] = col(c);
+  j["q_max_pa"] = x.q_max;
+  j["p_at_q_max_pa"] = x.p_at_q_max;
+  j["newton_iterations_max"] = x.newton_max;
+  j["newton_iterations_mean"] = steps_done > 0 ? double(x.newton_total) / steps_done : 0.0;
+  j["wall_time_s"] = run.wall;
+  // the path file's checks, and the tangent check
+  bool checks_ok = true;
+  const CheckRunner runner(run.history, references, p.material);
+  j["checks"] = nlohmann::json::array();
+  for (const auto& c : p.checks) {
+    const CheckResult cr = runner.run(c);
+    j["checks"].push_back(to_json(cr));
+    if (!cr.passed) {
+      checks_ok = false;
+      std::fprintf(stderr, "icefrac-point: check failed: %s\n", describe(cr).c_str());
+    }
+  }
+  if (o.tangent) {
+    const T tol = tangent_tolerance<T>();
+    auto& tj = j["tangent_check"];
+    tj["step"] = "h = cbrt(eps) max(|d eps|_inf, |sigma|_inf / |C|_max), central differences";
+    tj["tolerance"] = tol;
+    tj["perturbation"] = o.perturb_tangent;
+    tj["stages"] = nlohmann::json::array();
+    bool ok = true;
+    for (std::size_t k = 0; k < run.tangent.size(); ++k) {
+      const auto& ts = run.tangent[k];
+      const bool pass = ts.worst <= tol;
+      tj["stages"].push_back({{"stage", k + 1}, {"steps_checked", ts.checked}, {"steps_at_a_kink", ts.kinks},
+                              {"worst_relative_difference", ts.worst}, {"worst_step", ts.worst_step},
+                              {"worst_entry", {component_names[std::size_t(ts.row)], component_names[std::size_t(ts.col)]}},
+                              {"passed", pass}});
+      if (!pass) {
+        ok = false;
+        std::fprintf(stderr, "icefrac-point: tangent check failed: stage %zu, step %d: |C_fd - C|/|C|_max = %.3g > %.3g at C(%s, %s)\n",
+                     k + 1, ts.worst_step, ts.worst, tol, component_names[std::size_t(ts.row)], component_names[std::size_t(ts.col)]);
+      }
+    }
+    tj["passed"] = ok;
+    checks_ok = checks_ok && ok;
+  }
+  j["checks_passed"] = checks_ok;
+  j["input"] = p.source;
+  std::ofstream(out / "summary.json") << j.dump(2) << '\n';
+  auto scale = [](const std::string& c) { return c.ends_with("_pa") ? 1e-6 : 1.0; };
+  auto label = [](std::string c) { // gnuplot's enhanced text would take '_' for a subscript
+    if (c.ends_with("_pa")) c = c.substr(0, c.size() - 3) + " [MPa]";
+    std::replace(c.begin(), c.end(), '_', ' ');
+    return c;
+  };
+  const auto picture = plot(out, o.px, o.py, "icefrac-point: " + p.name, label(p.plot_x), label(p.plot_y), scale(p.plot_x),
+                            scale(p.plot_y));
+  if (!o.quiet)
+    std::printf("%s: %s, %d steps, q_max %.6g MPa, Newton max %d, %.3f s%s -> %s (%s)\n", p.name.c_str(),
+                run.message.c_str(), steps_done, x.q_max * 1e-6, x.newton_max, run.wall,
+                p.checks.empty() && !o.tangent ? "" : checks_ok ? ", checks passed" : ", CHECKS FAILED", o.out.c_str(),
+                picture.filename().c_str());
+  if (!run.ok) {
+    std::fprintf(stderr, "icefrac-point: stopped at %s; history.csv holds the steps before it\n", run.message.c_str());
+    return 1;
+  }
+  return checks_ok ? 0 : 3;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -174,162 +368,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    return with_material(p.material, [&](const auto& mat) {
-      using M = std::decay_t<decltype(mat)>;
-      constexpr bool hardens = M::State::internal_count > 0; // kappa, SofteningMohrCoulomb's one internal variable
-      static_assert(M::State::internal_count <= 1, "history.csv has one internal-variable column, kappa");
-      const LoadingPath<T> path(p.stages);
-      typename M::State s0;
-      s0.stress = p.initial_stress;
-      const Sym6<T> e0 = mat.elastic().strain_rate(s0.stress); // the initial stress's elastic strain
-      fs::create_directories(out);
-      std::ofstream csv(fs::path(out) / "history.csv");
-      if (!csv) throw std::runtime_error("cannot write " + (fs::path(out) / "history.csv").string());
-      csv << std::setprecision(10);
-      for (std::size_t k = 0; k < columns.size(); ++k) csv << (k ? "," : "") << columns[k];
-      csv << '\n';
-      Extremes x;
-      // the dissipation, sum over steps of the trapezoid (sigma_n + sigma_n+1)/2 : (eps_p,n+1 - eps_p,n) [J/m^3]
-      T dissipation = 0;
-      Sym6<T> sig_prev = s0.stress, ep_prev = s0.plastic_strain;
-      Table history{columns, {}};
-      std::vector<TangentStage> tangent_stages(p.stages.size());
-      typename M::State state_prev = s0;
-      Sym6<T> strain_prev = e0;
-      T time_prev = 0;
-      const auto t0 = std::chrono::steady_clock::now();
-      const auto outcome = drive(mat, path, s0, e0, [&](const auto& r) {
-        const Sym6<T> eps = tensor_components(r.strain), sig = tensor_components(r.state.stress);
-        const auto inv = invariants(r.state.stress);
-        const T q = std::sqrt(T(3) * inv.J2);
-        csv << r.step << ',' << r.stage + 1 << ',' << r.time;
-        for (int i = 0; i < 6; ++i) csv << ',' << eps[i];
-        for (int i = 0; i < 6; ++i) csv << ',' << sig[i];
-        csv << ',' << inv.I1 / 3 << ',' << q << ',' << to_deg(inv.lode) << ',' << r.state.equivalent_plastic_strain << ','
-            << r.newton_iterations << ',' << r.material_work.active_sets << ',' << r.material_work.newton_iterations << ','
-            << r.material_work.substeps << ',' << to_string(r.status);
-        dissipation += T(0.5) * (sig_prev + r.state.stress).dot(r.state.plastic_strain - ep_prev); // Mandel: the tensor contraction
-        sig_prev = r.state.stress;
-        ep_prev = r.state.plastic_strain;
-        // the new columns (and kappa) at 17 digits, the round trip of a double: icefrac-point-check
-        // recomputes the dissipation increments from them (the earlier columns keep their 10 digits)
-        const Sym6<T> ep = tensor_components(r.state.plastic_strain);
-        csv << std::setprecision(17);
-        for (int i = 0; i < 6; ++i) csv << ',' << ep[i];
-        csv << ',' << dissipation;
-        if constexpr (hardens) csv << ',' << r.state.internal[0];
-        csv << std::setprecision(10) << '\n';
-        std::vector<T> row{T(r.step), T(r.stage + 1), r.time};
-        for (int i = 0; i < 6; ++i) row.push_back(eps[i]);
-        for (int i = 0; i < 6; ++i) row.push_back(sig[i]);
-        for (T v : {inv.I1 / 3, q, to_deg(inv.lode), r.state.equivalent_plastic_strain, T(r.newton_iterations),
-                    T(r.material_work.active_sets), T(r.material_work.newton_iterations), T(r.material_work.substeps),
-                    std::numeric_limits<T>::quiet_NaN()})
-          row.push_back(v);
-        for (int i = 0; i < 6; ++i) row.push_back(ep[i]);
-        row.push_back(dissipation);
-        if constexpr (hardens) row.push_back(r.state.internal[0]);
-        history.rows.push_back(std::move(row));
-        if (tangent && r.step > 0)
-          check_tangent(mat, state_prev, r.strain - strain_prev, r.time - time_prev, perturb_tangent, r.step,
-                        tangent_stages[std::size_t(r.stage)]);
-        state_prev = r.state;
-        strain_prev = r.strain;
-        time_prev = r.time;
-        x.lo = x.lo.cwiseMin(sig);
-        x.hi = x.hi.cwiseMax(sig);
-        if (q > x.q_max) x.q_max = q, x.p_at_q_max = inv.I1 / 3;
-        x.newton_max = std::max(x.newton_max, r.newton_iterations);
-        x.newton_total += r.newton_iterations;
-      });
-      csv.close();
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const auto& last = outcome.last;
-      nlohmann::json j;
-      j["name"] = p.name;
-      j["path_file"] = path_file.empty() ? "(default)" : path_file;
-      j["status"] = std::string(to_string(outcome.status));
-      j["message"] = describe(outcome);
-      j["failed_step"] = outcome.failed_step;
-      j["steps_total"] = path.total_steps();
-      j["steps_done"] = last.step;
-      j["end_time_s"] = last.time;
-      const Sym6<T> eps = tensor_components(last.strain), sig = tensor_components(last.state.stress);
-      for (int i = 0; i < 6; ++i) {
-        const std::string n = component_names[std::size_t(i)];
-        j["final"]["eps_" + n] = eps[i];
-        j["final"]["sigma_" + n + "_pa"] = sig[i];
-        j["sigma_min_pa"][n] = x.lo[i];
-        j["sigma_max_pa"][n] = x.hi[i];
-      }
-      j["final"]["eq_plastic_strain"] = last.state.equivalent_plastic_strain;
-      const Sym6<T> ep = tensor_components(last.state.plastic_strain);
-      for (int i = 0; i < 6; ++i) j["final"]["eps_p_" + std::string(component_names[std::size_t(i)])] = ep[i];
-      j["final"]["dissipation_j_m3"] = dissipation;
-      if constexpr (hardens) j["final"]["kappa"] = last.state.internal[0];
-      j["q_max_pa"] = x.q_max;
-      j["p_at_q_max_pa"] = x.p_at_q_max;
-      j["newton_iterations_max"] = x.newton_max;
-      j["newton_iterations_mean"] = last.step > 0 ? double(x.newton_total) / last.step : 0.0;
-      j["wall_time_s"] = wall;
-      // the path file's checks, and the tangent check
-      bool checks_ok = true;
-      const CheckRunner runner(history, references, p.material);
-      j["checks"] = nlohmann::json::array();
-      for (const auto& c : p.checks) {
-        const CheckResult cr = runner.run(c);
-        j["checks"].push_back(to_json(cr));
-        if (!cr.passed) {
-          checks_ok = false;
-          std::fprintf(stderr, "icefrac-point: check failed: %s\n", describe(cr).c_str());
-        }
-      }
-      if (tangent) {
-        const T tol = tangent_tolerance<T>();
-        auto& tj = j["tangent_check"];
-        tj["step"] = "h = cbrt(eps) max(|d eps|_inf, |sigma|_inf / |C|_max), central differences";
-        tj["tolerance"] = tol;
-        tj["perturbation"] = perturb_tangent;
-        tj["stages"] = nlohmann::json::array();
-        bool ok = true;
-        for (std::size_t k = 0; k < tangent_stages.size(); ++k) {
-          const auto& ts = tangent_stages[k];
-          const bool pass = ts.worst <= tol;
-          tj["stages"].push_back({{"stage", k + 1}, {"steps_checked", ts.checked}, {"steps_at_a_kink", ts.kinks},
-                                  {"worst_relative_difference", ts.worst}, {"worst_step", ts.worst_step},
-                                  {"worst_entry", {component_names[std::size_t(ts.row)], component_names[std::size_t(ts.col)]}},
-                                  {"passed", pass}});
-          if (!pass) {
-            ok = false;
-            std::fprintf(stderr, "icefrac-point: tangent check failed: stage %zu, step %d: |C_fd - C|/|C|_max = %.3g > %.3g at C(%s, %s)\n",
-                         k + 1, ts.worst_step, ts.worst, tol, component_names[std::size_t(ts.row)], component_names[std::size_t(ts.col)]);
-          }
-        }
-        tj["passed"] = ok;
-        checks_ok = checks_ok && ok;
-      }
-      j["checks_passed"] = checks_ok;
-      j["input"] = p.source;
-      std::ofstream(fs::path(out) / "summary.json") << j.dump(2) << '\n';
-      auto scale = [](const std::string& c) { return c.ends_with("_pa") ? 1e-6 : 1.0; };
-      auto label = [](std::string c) { // gnuplot's enhanced text would take '_' for a subscript
-        if (c.ends_with("_pa")) c = c.substr(0, c.size() - 3) + " [MPa]";
-        std::replace(c.begin(), c.end(), '_', ' ');
-        return c;
-      };
-      const auto picture = plot(fs::path(out), px, py, "icefrac-point: " + p.name, label(p.plot_x), label(p.plot_y), scale(p.plot_x),
-                                scale(p.plot_y));
-      if (!quiet)
-        std::printf("%s: %s, %d steps, q_max %.6g MPa, Newton max %d, %.3f s%s -> %s (%s)\n", p.name.c_str(),
-                    describe(outcome).c_str(), last.step, x.q_max * 1e-6, x.newton_max, wall,
-                    p.checks.empty() && !tangent ? "" : checks_ok ? ", checks passed" : ", CHECKS FAILED", out.c_str(),
-                    picture.filename().c_str());
-      if (!succeeded(outcome.status)) {
-        std::fprintf(stderr, "icefrac-point: stopped at %s; history.csv holds the steps before it\n", describe(outcome).c_str());
-        return 1;
-      }
-      return checks_ok ? 0 : 3;
-    });
+    const Options o{path_file, out, quiet, tangent, perturb_tangent, px, py};
+    return with_material(p.material, [&](const auto& mat) { return report(drive_point(mat, p, columns, o), p, o, references); });
   } catch (const ParameterError& e) { // a material parameter out of range: the input's fault
     std::fprintf(stderr, "icefrac-point: error: %s:%d: material: %s\n", path_file.empty() ? "(default path)" : path_file.c_str(),
                  p.material_line, e.what());
