@@ -111,25 +111,32 @@ private:
   std::map<const CheckSpec*, Table> refs_;
   const MaterialSpec& m_;
 
-  /// Rate-independent uniaxial compression along an axis past the peak of a softening
-  /// Mohr-Coulomb (the other normal stresses held at 0). The stress sits on the triaxial-
-  /// compression edge, sigma_1 = sigma_2 = 0 > sigma_3 the axial stress, where both planes flow
-  /// alike, lambda each:
+  /// Uniaxial compression along an axis past the peak of a softening Mohr-Coulomb (the other
+  /// normal stresses held at 0). The stress sits on the triaxial-compression edge, sigma_1 =
+  /// sigma_2 = 0 > sigma_3 the axial stress, where both planes flow alike, lambda each:
   ///   d eps_p = lambda ((1 + sin psi)/2, (1 + sin psi)/2, -(1 - sin psi)),   kappa = rho lambda,
   ///   rho = sqrt(2/3) |((1 + sin psi)/2, (1 + sin psi)/2, -(1 - sin psi))|,
-  /// and F = 0 on the edge: -(1 - sin phi)/2 sigma_3 = c(kappa) cos phi. So at every row that
-  /// has flowed (kappa > 0) two closed forms hold: sigma_3 = -2 c(kappa) cos(phi)/(1 - sin(phi))
-  /// at the row's kappa (the curve and the surface), and kappa = rho |eps_p,axial| / (1 - sin psi)
-  /// (kappa's evolution against the flow direction); both are compared.
+  /// and -(1 - sin phi)/2 sigma_3 - c(kappa) cos phi = F, the overstress: 0 rate-independent;
+  /// for Perzyna with Phi = F by backward Euler, F = 2 d lambda / (gamma dt) over the step, both
+  /// planes' multipliers. So at every row that has flowed (kappa > 0) two closed forms hold:
+  /// sigma_3 = -2 (c(kappa) cos(phi) + F) / (1 - sin(phi)) at the row's kappa (the curve and the
+  /// surface), and kappa = rho |eps_p,axial| / (1 - sin psi) (kappa's evolution against the flow
+  /// direction); both are compared. Backward Euler is exact on this path (the flow direction is
+  /// constant, kappa taken at the step's end): only rounding separates them.
   void softening(CheckResult& r, const CheckSpec& c) const {
     const T sin_phi = std::sin(deg(m_.phi_deg)), cos_phi = std::cos(deg(m_.phi_deg)), sin_psi = std::sin(deg(m_.psi_deg));
     const T a = (1 + sin_psi) / 2, b = 1 - sin_psi, rho = std::sqrt(T(2) / 3 * (2 * a * a + b * b));
-    const int kk = h_.index("kappa"), ke = h_.index("eps_p_" + c.softening);
+    const int kk = h_.index("kappa"), ke = h_.index("eps_p_" + c.softening), kt = h_.index("time_s");
     for (std::size_t n = 0; n < h_.rows.size(); ++n) {
       const T kappa = h_.rows[n][std::size_t(kk)];
       if (!(kappa > 0)) continue;
       const T cohesion = std::visit([&](const auto& curve) { return curve.value(kappa); }, *m_.hardening);
-      compare(r, c, "sigma_" + c.softening + "_pa", int(n), std::nullopt, -2 * cohesion * cos_phi / (1 - sin_phi));
+      T F = 0;
+      if (!m_.rate_independent && n > 0) {
+        const T dt = h_.rows[n][std::size_t(kt)] - h_.rows[n - 1][std::size_t(kt)];
+        F = dt > 0 ? 2 * (kappa - h_.rows[n - 1][std::size_t(kk)]) / (rho * m_.gamma * dt) : T(0);
+      }
+      compare(r, c, "sigma_" + c.softening + "_pa", int(n), std::nullopt, -2 * (cohesion * cos_phi + F) / (1 - sin_phi));
       compare(r, c, "kappa", int(n), std::nullopt, rho * std::abs(h_.rows[n][std::size_t(ke)]) / b);
     }
     if (r.compared == 0) unreached(r, "no row flowed (kappa is 0 at every step)");

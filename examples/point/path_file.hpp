@@ -523,15 +523,17 @@ inline CheckSpec check_spec(Diagnostics& d, const nlohmann::json& j, const std::
     return s.value_or("");
   };
   if (j.contains("softening")) {
-    // every flowing row against the rate-independent closed form of uniaxial softening (checks.hpp)
+    // every flowing row against the closed form of uniaxial softening (checks.hpp)
     not_here({"at_step", "at_time", "column", "value", "reference", "columns", "match"},
              "not a key of a softening check (\"softening\" is given)");
     not_here({"tolerance"}, "a softening check compares a stress [Pa] and kappa [-]: give relative_tolerance alone");
     if (!j.contains("relative_tolerance")) d.error(at(w, "relative_tolerance"), "missing (a softening check is relative)");
     if (const auto s = string(d, j.at("softening"), at(w, "softening"), {"xx", "yy", "zz"})) c.softening = *s;
-    if (!p.material.hardening || !p.material.rate_independent)
-      d.error(at(w, "softening"), "the closed form is rate-independent softening: it needs material.hardening and "
-                                  "material.flow \"rate_independent\"");
+    const auto& src = p.source; // the block as given: a mistake inside it is reported there
+    const bool given = src.contains("material") && src.at("material").is_object() && src.at("material").contains("hardening");
+    if (!given || p.material.explicit_euler)
+      d.error(at(w, "softening"), "the closed form is backward Euler's softening: it needs material.hardening and "
+                                  "material.integrator \"implicit\"");
   } else if (c.from_file) {
     not_here({"at_step", "at_time", "column", "value"}, "not a key of a reference check (\"reference\" is given)");
     if (const auto s = string(d, j.at("reference"), at(w, "reference"))) c.reference = *s;
