@@ -90,7 +90,7 @@ template <class F> int with_material(const MaterialSpec& m, F&& f) {
   };
   auto flow_on = [&](const auto& surface) {
     if (m.rate_independent) return with_scheme(RateIndependent(surface));
-    if constexpr (!hardening_traits<std::decay_t<decltype(surface)>>::hardens)
+    if constexpr (!hardening_traits<std::decay_t<decltype(surface)>>::hardens) // (refused with hardening: 6 fewer)
       if (m.power_law) return with_scheme(Perzyna(surface, m.gamma, NormalizedPowerLaw<T>(m.F0, m.exponent)));
     return with_scheme(Perzyna(surface, m.gamma));
   };
