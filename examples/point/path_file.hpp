@@ -324,14 +324,6 @@ inline void components(Diagnostics& d, const nlohmann::json& j, const std::strin
   }
 }
 
-/// A TabulatedHardening through run-time points (its constructor takes an initializer list):
-/// one constructor call per table size N, 1 <= p.size() <= max_table_points.
-template <std::size_t N = 1> TabulatedHardening<T> table_of(const std::vector<std::pair<T, T>>& p) {
-  if constexpr (N < max_table_points)
-    if (p.size() != N) return table_of<N + 1>(p);
-  return [&]<std::size_t... I>(std::index_sequence<I...>) { return TabulatedHardening<T>({p[I]...}); }(std::make_index_sequence<N>{});
-}
-
 /// material.hardening: the curve c(kappa), built here so that the kernels' own range checks
 /// (ParameterError) are reported at the key they concern; the initial cohesion of "linear" and
 /// "exponential" is material.c, a table's is its first point.
@@ -410,7 +402,7 @@ inline std::optional<HardeningSpec> hardening(Diagnostics& d, const nlohmann::js
     auto longer = table;
     longer.emplace_back(*kappa, *c);
     try {
-      (void)table_of(longer);
+      (void)TabulatedHardening<T>(longer);
       table = std::move(longer);
     } catch (const ParameterError& e) {
       d.error(wk, e.what());
@@ -418,7 +410,7 @@ inline std::optional<HardeningSpec> hardening(Diagnostics& d, const nlohmann::js
     }
   }
   if (!ok) return std::nullopt;
-  return HardeningSpec(table_of(table));
+  return HardeningSpec(TabulatedHardening<T>(table));
 }
 
 inline MaterialSpec material(Diagnostics& d, const nlohmann::json& j) {

@@ -12,6 +12,8 @@
 
 #include <cmath>
 #include <random>
+#include <utility>
+#include <vector>
 
 using namespace icefrac;
 using icefrac::test::eps;
@@ -220,6 +222,11 @@ TEST_CASE("hardening curves refuse bad parameters by name", "[material][hardenin
   CHECK_THROWS_WITH(TabulatedHardening<T>({{0, 1e6}, {0, 2e6}}), Catch::Contains("strictly increasing"));
   CHECK_THROWS_WITH(TabulatedHardening<T>({{0, 1e6}, {1e-3, -1}}), Catch::Contains("c"));
   CHECK_THROWS_AS(LinearHardening<T>(1e6, std::nan(""), 0), ParameterError);
+  // a table from run-time data (a file's points), and one longer than the capacity
+  const std::vector<std::pair<T, T>> points{{0, 1e6}, {1e-3, 5e5}};
+  CHECK(TabulatedHardening<T>(points).value(5e-4) == 7.5e5);
+  const std::vector<std::pair<T, T>> many(17, {0, 1e6});
+  CHECK_THROWS_WITH(TabulatedHardening<T>(many), Catch::Contains("points"));
 }
 
 TEMPLATE_TEST_CASE("hardening curves: values, slopes against differences, bounds", "[material][hardening]", float, double) {

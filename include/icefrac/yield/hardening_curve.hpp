@@ -17,6 +17,7 @@
 #include <cmath>
 #include <initializer_list>
 #include <limits>
+#include <span>
 #include <utility>
 
 namespace icefrac {
@@ -75,7 +76,10 @@ private:
 template <class T, int Capacity = 16> class TabulatedHardening {
 public:
   using scalar_type = T;
-  TabulatedHardening(std::initializer_list<std::pair<T, T>> points) {
+  TabulatedHardening(std::initializer_list<std::pair<T, T>> points)
+      : TabulatedHardening(std::span<const std::pair<T, T>>(points.begin(), points.size())) {}
+  /// The points from run-time data (a file, a deck).
+  explicit TabulatedHardening(std::span<const std::pair<T, T>> points) {
     check::require(points.size() >= 1 && points.size() <= std::size_t(Capacity), "points", T(points.size()),
                    "[1, Capacity] points");
     int i = 0;
