@@ -59,6 +59,25 @@ void BM_stream_triad(benchmark::State& state) {
 }
 BENCHMARK(BM_stream_triad)->Iterations(1);
 
+// The triad a = b + s c over three arrays of range(0) KiB together, from the L1 to DRAM: the
+// bandwidth each level of the hierarchy gives one core, the roofline's memory ceilings
+// (docs/performance.md, "The cylinder's bound"). 24 bytes an element, as STREAM counts (no line
+// fill for the store: in cache there is none).
+void BM_triad_sweep(benchmark::State& state) {
+  const std::size_t n = std::size_t(state.range(0)) * 1024 / 24;
+  std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
+  const double s = 3.0;
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < n; ++i) a[i] = b[i] + s * c[i];
+    benchmark::DoNotOptimize(a.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetBytesProcessed(state.iterations() * std::int64_t(24 * n));
+  state.counters["KiB"] = double(state.range(0));
+}
+BENCHMARK(BM_triad_sweep)->ArgName("KiB")->Arg(24)->Arg(512)->Arg(1024)->Arg(2048)->Arg(4096)->Arg(8192)->Arg(16384)
+    ->Arg(32768)->Arg(65536)->Arg(196608)->MinTime(0.2);
+
 template <class T> struct Bond {
   CpmState<T> cpm{};
   T area = 0, length = 0, inv_length = 0;
