@@ -243,7 +243,7 @@ private:
 
   /// The CPM law on one interaction (docs/cpm.md "Every step"); Fn n + Fs on i at the contact point
   /// (a SphereForce: the kit takes the torques from the arms along the normal).
-  scene::SphereForce<T> cpm(std::size_t k, const scene::SphereContact<T>& g, Link& l) const {
+  [[gnu::always_inline]] scene::SphereForce<T> cpm(std::size_t k, const scene::SphereContact<T>& g, Link& l) const {
     scene::SphereForce<T> f;
     if (!l.cohesive && !l.touching) { // a candidate contact: CPM interaction only once touching
       if (g.penetration <= 0) return f;
