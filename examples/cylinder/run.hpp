@@ -13,6 +13,7 @@
 #include <scene/pair_key.hpp>
 #include <scene/parallel.hpp>
 #include <scene/plates.hpp>
+#include <scene/sorted_bonds.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -190,10 +191,10 @@ private:
       l.cohesive = true;
       const T d = (p_.position[std::size_t(pr.j)] - p_.position[std::size_t(pr.i)]).norm();
       l.set_geometry(p_.radius[std::size_t(pr.i)], p_.radius[std::size_t(pr.j)], d);
-      links_.add(pr, l);
+      bonds_.add(pr, l);
       known_.insert(scene::PairKey::of(pr));
     }
-    res_.bonds = links_.size();
+    res_.bonds = bonds_.size();
   }
 
   /// The loading: plates moving apart or together at the strain rate, or the end particles
@@ -243,12 +244,11 @@ private:
 
   /// The CPM law on one interaction (docs/cpm.md "Every step"); Fn n + Fs on i at the contact point
   /// (a SphereForce: the kit takes the torques from the arms along the normal).
-  [[gnu::always_inline]] scene::SphereForce<T> cpm(std::size_t k, const scene::SphereContact<T>& g, Link& l) const {
+  [[gnu::always_inline]] scene::SphereForce<T> cpm(scene::Pair pr, const scene::SphereContact<T>& g, Link& l) const {
     scene::SphereForce<T> f;
     if (!l.cohesive && !l.touching) { // a candidate contact: CPM interaction only once touching
       if (g.penetration <= 0) return f;
       l.touching = true;
-      const scene::Pair pr = links_.pair[k];
       l.set_geometry(p_.radius[std::size_t(pr.i)], p_.radius[std::size_t(pr.j)], g.distance);
       l.cpm = {};
       l.eps_t.setZero();
@@ -270,31 +270,31 @@ private:
 
   /// Contact detection with a Verlet margin (Yade's collider with verletDist).
   void detect() {
-    for (std::size_t k = 0; k < links_.size(); ++k) { // forget candidates that drifted apart
-      const Link& l = links_.state[k];
-      if (l.cohesive || l.touching) continue;
-      const scene::Pair pr = links_.pair[k];
+    for (std::size_t k = 0; k < contacts_.size(); ++k) { // forget candidates that drifted apart
+      if (contacts_.state[k].touching) continue;
+      const scene::Pair pr = contacts_.pair[k];
       const T d = (p_.position[std::size_t(pr.j)] - p_.position[std::size_t(pr.i)]).norm();
-      if (d > p_.radius[std::size_t(pr.i)] + p_.radius[std::size_t(pr.j)] + margin_) links_.alive[k] = 0;
+      if (d > p_.radius[std::size_t(pr.i)] + p_.radius[std::size_t(pr.j)] + margin_) contacts_.alive[k] = 0;
     }
-    for (std::size_t k = 0; k < links_.size(); ++k)
-      if (!links_.alive[k]) known_.erase(scene::PairKey::of(links_.pair[k]));
-    links_.compact();
+    for (std::size_t k = 0; k < bonds_.size(); ++k)
+      if (!bonds_.alive[k]) known_.erase(scene::PairKey::of(bonds_.pair[k]));
+    for (std::size_t k = 0; k < contacts_.size(); ++k)
+      if (!contacts_.alive[k]) known_.erase(scene::PairKey::of(contacts_.pair[k]));
+    bonds_.compact();
+    contacts_.compact();
     for (const scene::Pair& pr : search_.find(p_.position, p_.radius, T(1), margin_))
-      if (known_.insert(scene::PairKey::of(pr)).second) links_.add(pr, Link{});
+      if (known_.insert(scene::PairKey::of(pr)).second) contacts_.add(pr, Link{});
     anchor_ = p_.position;
   }
 
   /// A history row: the damage and the broken fraction of the bonds.
   void sample(T strain, T stress) {
     T dmg = 0;
-    std::size_t broken = 0, cohesive = 0;
-    for (std::size_t k = 0; k < links_.size(); ++k) {
-      const Link& l = links_.state[k];
-      if (!l.cohesive) continue;
-      ++cohesive;
-      dmg += l.cpm.omega;
-      broken += l.cpm.omega >= 0.99 || !links_.alive[k];
+    std::size_t broken = 0;
+    const std::size_t cohesive = bonds_.size();
+    for (std::size_t k = 0; k < bonds_.size(); ++k) {
+      dmg += bonds_.state[k].cpm.omega;
+      broken += bonds_.state[k].cpm.omega >= 0.99 || !bonds_.alive[k];
     }
     broken += res_.bonds - cohesive; // deleted bonds
     res_.broken_bonds = broken;
@@ -309,10 +309,9 @@ private:
   void snapshot() {
     if (!hooks_.on_snapshot) return;
     std::vector<T> damage(p_.size(), 0), broken(p_.size(), 0), count(p_.size(), 0);
-    for (std::size_t k = 0; k < links_.size(); ++k) {
-      const Link& l = links_.state[k];
-      if (!l.cohesive) continue;
-      for (int e : {links_.pair[k].i, links_.pair[k].j}) {
+    for (std::size_t k = 0; k < bonds_.size(); ++k) {
+      const Link& l = bonds_.state[k];
+      for (int e : {bonds_.pair[k].i, bonds_.pair[k].j}) {
         damage[std::size_t(e)] += l.cpm.omega;
         broken[std::size_t(e)] += l.cpm.omega >= 0.99;
         count[std::size_t(e)] += 1;
@@ -322,32 +321,45 @@ private:
     const bool plates = o_.loading == Loading::plates;
     Snapshot s{step_, T(step_) * dt_, p_, damage, broken, {}, {}, plates, bottom_.position, top_.position,
                plates ? bottom_.reaction : T(0), plates ? top_.reaction : T(0)};
-    for (std::size_t k = 0; k < links_.size(); ++k)
-      if (links_.state[k].cohesive && links_.alive[k]) {
-        s.bonds.push_back(links_.pair[k]);
-        s.bond_damage.push_back(links_.state[k].cpm.omega);
+    for (std::size_t k = 0; k < bonds_.size(); ++k)
+      if (bonds_.alive[k]) {
+        s.bonds.push_back(bonds_.pair[k]);
+        s.bond_damage.push_back(bonds_.state[k].cpm.omega);
       }
     hooks_.on_snapshot(s);
     last_snapshot_ = step_;
   }
 
-  /// One parallel region: the interactions, then each particle's sums, plate contacts,
-  /// leapfrog and its drift from the anchor, in one pass over the particles.
+  /// One parallel region: the bonds with each particle's bond sums (SortedBonds), the contacts,
+  /// then each particle's cross-bond shares and contact sums, plate contacts, leapfrog and its
+  /// drift from the anchor, in one pass over the particles.
   void integrate_step() {
     using namespace scene;
-    links_.prepare(p_.size());
+    const std::size_t interactions = bonds_.size() + contacts_.size();
+    bonds_.prepare(p_.size(), threads());
+    contacts_.prepare(p_.size());
     if (o_.loading == Loading::plates) {
       bottom_.prepare(p_.size());
       top_.prepare(p_.size());
     }
     std::fill(drifts_.begin(), drifts_.end(), T(0));
-    const auto law = [this](std::size_t k, const SphereContact<T>& g, Link& l) __attribute__((always_inline)) { return cpm(k, g, l); };
-    parallel_region(std::ptrdiff_t(links_.size()), [&] {
-      links_.compute_spheres_in_team(p_, dt_, law);
+    const auto bond_law = [this](std::size_t k, const SphereContact<T>& g, Link& l)
+                              __attribute__((always_inline)) { return cpm(bonds_.pair[k], g, l); };
+    const auto contact_law = [this](std::size_t k, const SphereContact<T>& g, Link& l) { return cpm(contacts_.pair[k], g, l); };
+    const bool contacts = contacts_.size() > 0; // the same on every thread
+    parallel_region(std::ptrdiff_t(interactions), [&] {
+      bonds_.compute_in_team(p_, dt_, bond_law);
+      if (contacts) contacts_.compute_spheres_in_team(p_, dt_, contact_law);
       T drift = 0; // this thread's largest squared drift, NaN once one is NaN
       team_for(std::ptrdiff_t(p_.size()), [&](std::ptrdiff_t qq) {
         const std::size_t q = std::size_t(qq);
-        links_.sum(q, p_.force[q], p_.torque[q]);
+        bonds_.add_cross(q, p_.force[q], p_.torque[q]);
+        if (contacts) {
+          V3 f, t;
+          contacts_.sum(q, f, t);
+          p_.force[q] += f;
+          p_.torque[q] += t;
+        }
         if (o_.loading == Loading::plates) {
           bottom_.push(p_, dt_, wall_, q);
           top_.push(p_, dt_, wall_, q);
@@ -358,7 +370,7 @@ private:
       });
       drifts_[std::size_t(team_rank())] = drift;
     });
-    interaction_steps_ += double(links_.size());
+    interaction_steps_ += double(interactions);
   }
 
   /// The stress on the loaded ends and the strain between them (seed 002 eq 1 with plates).
@@ -401,7 +413,8 @@ private:
       return false;
     }
     if (4 * moved > margin_ * margin_) detect(); // two particles may have closed the margin
-    res_.contacts_max = std::max(res_.contacts_max, links_.size() - std::min(links_.size(), res_.bonds));
+    const std::size_t interactions = bonds_.size() + contacts_.size();
+    res_.contacts_max = std::max(res_.contacts_max, interactions - std::min(interactions, res_.bonds));
     if (step_ % sample_every_ == 0) sample(strain_, stress_);
     if (const T S = hooks_.snapshot_interval, tol = T(1e-9) * S, t = T(step_) * dt_; S > 0 && t >= next_snapshot_ - tol) {
       snapshot(); // on the grid k S (the tolerance: a step that lands on k S in exact arithmetic)
@@ -425,8 +438,9 @@ private:
   CpmBond<T> law_;
   T sense_;             // +1 tension, -1 compression
   scene::Particles<T> p_;
-  scene::Interactions<T, Link> links_;
-  std::unordered_set<scene::PairKey, scene::PairKey::Hash> known_; // every pair links_ holds
+  scene::SortedBonds<T, Link> bonds_;        // the cohesive bonds, made on the first step
+  scene::Interactions<T, Link> contacts_;    // candidate and touching contacts (non-cohesive)
+  std::unordered_set<scene::PairKey, scene::PairKey::Hash> known_; // every pair bonds_ and contacts_ hold
   scene::Plate<T> bottom_{2, T(1), T(0)}, top_{2, T(-1), T(0)};
   std::vector<std::size_t> neg_, pos_; // end particles (ends loading)
   T height_ = 0, length0_ = 0, dt_ = 0, margin_ = 0;

@@ -1,0 +1,220 @@
+#pragma once
+// Bonds sorted by (i, j) whose forces are summed in the bond loop itself: no force record per
+// bond, no second pass over per-particle incidence lists. Each particle's sum is the one
+// Interactions::sum makes, the same operations in the same order (its bonds as j, then as i,
+// each in ascending k, from zero), so results are bit-identical to Interactions + sum() and
+// independent of the thread count.
+//
+// Why the order holds: sorted by i, every bond (i', q) with q as j has i' < q and comes before
+// q's own bonds (q, j'); so when the loop reaches q's first bond as i, q's j-part is complete,
+// and its i-part is summed in registers. With several threads the particles are cut into
+// contiguous parts, one a thread. A bond whose j lies in a later part than its i (a cross bond)
+// is computed by j's part first of all (its k precede that part's own bonds for j), and leaves
+// its share on i in a record; i's part adds its records after the barrier (their j, and so
+// their k, follow all of i's own bonds). Any partition gives the same sums.
+//
+// The law is the one Interactions::compute_spheres takes for a central force:
+//   SphereForce<T> law(std::size_t k, const SphereContact<T>& g, State& s).
+#include "interactions.hpp"
+#include "parallel.hpp"
+#include "particles.hpp"
+
+#include <icefrac/core/error.hpp>
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+namespace icefrac::scene {
+
+template <class T, class State> class SortedBonds {
+public:
+  std::vector<Pair> pair;          // ascending (i, j), i < j
+  std::vector<State> state;
+  std::vector<Vec3<T>> normal;     // last step's normal (sphere geometry)
+  std::vector<std::uint8_t> alive; // 0 once the law said keep = false
+
+  std::size_t size() const noexcept { return pair.size(); }
+
+  static constexpr std::size_t block = 32; // bonds per block: their normals first (sqrt, division)
+
+  /// Appends a bond; pairs must come in ascending (i, j) order, as bond_pairs gives them.
+  void add(Pair pr, const State& s) {
+    check::require(pr.i < pr.j && (pair.empty() || pair.back() < pr), "bond order", double(size()),
+                   "ascending (i, j) with i < j (bond_pairs' order)");
+    pair.push_back(pr);
+    state.push_back(s);
+    normal.push_back(Vec3<T>::Zero());
+    alive.push_back(1);
+    stale_ = true;
+  }
+
+  /// Drops the bonds whose law ended them, keeping the order of the others.
+  void compact() {
+    std::size_t w = 0;
+    for (std::size_t k = 0; k < size(); ++k) {
+      if (!alive[k]) continue;
+      if (w != k) {
+        pair[w] = pair[k];
+        state[w] = std::move(state[k]);
+        normal[w] = normal[k];
+        alive[w] = 1;
+      }
+      ++w;
+    }
+    if (w != size()) stale_ = true;
+    pair.resize(w); state.resize(w); normal.resize(w); alive.resize(w);
+  }
+
+  /// Cuts the particles into `parts` parts of about equal bond counts (the threads of the
+  /// region that calls compute_in_team; 1 outside one) after a change of the bonds.
+  void prepare(std::size_t n_particles, int parts) {
+    parts = std::max(1, parts);
+    if (!stale_ && n_particles_ == n_particles && parts_ == parts) return;
+    n_particles_ = n_particles;
+    parts_ = parts;
+    // part t owns particles [cut_[t], cut_[t + 1]) and the bonds whose i it owns, from first_[t]
+    cut_.assign(std::size_t(parts) + 1, int(n_particles));
+    cut_[0] = 0;
+    first_.assign(std::size_t(parts) + 1, size());
+    first_[0] = 0;
+    for (std::size_t t = 1; t < std::size_t(parts); ++t) {
+      std::size_t k = std::max(first_[t - 1], size() * t / std::size_t(parts));
+      while (k > 0 && k < size() && pair[k].i == pair[k - 1].i) ++k; // a particle's bonds stay together
+      cut_[t] = k < size() ? pair[k].i : int(n_particles);
+      first_[t] = k;
+    }
+    // cross bonds, in ascending k: computed by j's part, their share on i left in a record
+    incoming_.assign(std::size_t(parts), {});
+    record_.clear();
+    out_begin_.assign(n_particles, 0);
+    out_end_.assign(n_particles, 0);
+    std::uint32_t r = 0;
+    for (std::size_t k = 0; k < size(); ++k) {
+      const int t = part_of(pair[k].j);
+      if (t == part_of(pair[k].i)) continue;
+      const std::size_t i = std::size_t(pair[k].i);
+      if (out_end_[i] == out_begin_[i]) out_begin_[i] = out_end_[i] = r;
+      incoming_[std::size_t(t)].push_back({std::uint32_t(k), r++});
+      ++out_end_[i];
+    }
+    record_.resize(r);
+    stale_ = false;
+  }
+
+  /// Inside a parallel_region whose team has the prepared number of threads (or on one thread
+  /// outside one): the sphere geometry and the law for every bond, each particle's bond force
+  /// and torque written to p.force / p.torque (assigned, not added), except the shares of the
+  /// cross bonds, which add_cross() adds after the barrier at the end.
+  template <class Law> void compute_in_team(Particles<T>& p, T dt, Law&& law) {
+    team_for(std::ptrdiff_t(parts_), [&](std::ptrdiff_t t) { compute_part(p, dt, law, std::size_t(t)); });
+  }
+
+  /// Adds to f and t the shares of particle q's cross bonds (after compute_in_team's barrier).
+  [[gnu::always_inline]] void add_cross(std::size_t q, Vec3<T>& f, Vec3<T>& t) const noexcept {
+    for (std::uint32_t r = out_begin_[q]; r < out_end_[q]; ++r) {
+      f += record_[r].force;
+      t += record_[r].torque;
+    }
+  }
+
+  std::size_t live() const noexcept {
+    std::size_t n = 0;
+    for (auto a : alive) n += a;
+    return n;
+  }
+
+private:
+  struct Record {
+    Vec3<T> force;  // on i [N]
+    Vec3<T> torque; // on i [N m]
+  };
+  struct Incoming {
+    std::uint32_t k, record;
+  };
+
+  int part_of(int q) const noexcept {
+    return int(std::upper_bound(cut_.begin() + 1, cut_.end() - 1, q) - cut_.begin()) - 1;
+  }
+
+  // The geometry and the law of bond k: the force F on i, and c = n x F with the half
+  // penetration, from which the torques come (Interactions::store_central's arms).
+  struct Share {
+    Vec3<T> force, c;
+    T half;
+  };
+  template <class Law>
+  [[gnu::always_inline]] Share bond(const Particles<T>& p, T dt, Law& law, std::size_t k, const SphereNormal<T>& s) {
+    if (!alive[k]) return {Vec3<T>::Zero(), Vec3<T>::Zero(), T(0)}; // the zeros Interactions::clear stores
+    const Pair pr = pair[k];
+    const Vec3<T> previous = normal[k];
+    SphereContact<T> g = sphere_contact(p, pr.i, pr.j, s, previous, dt);
+    if (previous[0] == T(0) && previous[1] == T(0) && previous[2] == T(0))
+      g.normal_rotation.setZero(); // first step: nothing to carry over
+    normal[k] = g.normal;
+    const SphereForce<T> r = law(k, static_cast<const SphereContact<T>&>(g), state[k]);
+    if (!r.keep) alive[k] = 0;
+    return {r.force, g.normal.cross(r.force), g.penetration / 2};
+  }
+
+  template <class Law> void compute_part(Particles<T>& p, T dt, Law& law, std::size_t t) {
+    const int lo = cut_[t], hi = cut_[t + 1];
+    for (int q = lo; q < hi; ++q) {
+      p.force[std::size_t(q)].setZero();
+      p.torque[std::size_t(q)].setZero();
+    }
+    // the cross bonds whose j this part owns: their k come first in each such j's sum
+    for (const Incoming& in : incoming_[t]) {
+      const std::size_t k = in.k;
+      const Pair pr = pair[k];
+      const Share b = bond(p, dt, law, k, alive[k] ? sphere_normal(p, pr.i, pr.j) : SphereNormal<T>{});
+      p.force[std::size_t(pr.j)] -= b.force;
+      p.torque[std::size_t(pr.j)] += (p.radius[std::size_t(pr.j)] - b.half) * b.c;
+      record_[in.record] = {b.force, (p.radius[std::size_t(pr.i)] - b.half) * b.c};
+    }
+    // this part's own bonds in blocks: the normals of a block, then the rest; particle i's
+    // sums in registers from its j-part, written when its last bond is done
+    const std::size_t begin = first_[t], end = first_[t + 1];
+    int current = -1;
+    Vec3<T> f = Vec3<T>::Zero(), tq = Vec3<T>::Zero();
+    SphereNormal<T> s[block];
+    for (std::size_t b0 = begin; b0 < end; b0 += block) {
+      const std::size_t b1 = std::min(end, b0 + block);
+      for (std::size_t k = b0; k < b1; ++k)
+        if (alive[k] && pair[k].j < hi) s[k - b0] = sphere_normal(p, pair[k].i, pair[k].j);
+      for (std::size_t k = b0; k < b1; ++k) {
+        const Pair pr = pair[k];
+        if (pr.j >= hi) continue; // a cross bond: j's part computes it
+        if (pr.i != current) {
+          if (current >= 0) {
+            p.force[std::size_t(current)] = f;
+            p.torque[std::size_t(current)] = tq;
+          }
+          current = pr.i;
+          f = p.force[std::size_t(current)];
+          tq = p.torque[std::size_t(current)];
+        }
+        const Share b = bond(p, dt, law, k, s[k - b0]);
+        p.force[std::size_t(pr.j)] -= b.force;
+        p.torque[std::size_t(pr.j)] += (p.radius[std::size_t(pr.j)] - b.half) * b.c;
+        f += b.force;
+        tq += (p.radius[std::size_t(pr.i)] - b.half) * b.c;
+      }
+    }
+    if (current >= 0) {
+      p.force[std::size_t(current)] = f;
+      p.torque[std::size_t(current)] = tq;
+    }
+  }
+
+  std::vector<int> cut_;                  // part t's particles: [cut_[t], cut_[t + 1])
+  std::vector<std::size_t> first_;        // part t's bonds (by i): [first_[t], first_[t + 1])
+  std::vector<std::vector<Incoming>> incoming_;
+  std::vector<Record> record_;
+  std::vector<std::uint32_t> out_begin_, out_end_; // particle q's records, in ascending k
+  std::size_t n_particles_ = 0;
+  int parts_ = 0;
+  bool stale_ = true;
+};
+
+} // namespace icefrac::scene
