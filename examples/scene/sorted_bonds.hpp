@@ -27,6 +27,27 @@
 
 namespace icefrac::scene {
 
+/// sphere_contact() with the two spins' terms in one cross product, (r_j w_j + r_i w_i) x n
+/// instead of w_j x (r_j n) + w_i x (r_i n): the same relative velocity, rounded differently.
+template <class T>
+[[gnu::always_inline]] inline SphereContact<T> bond_contact(const Particles<T>& p, int i, int j, const SphereNormal<T>& s,
+                                                             const Vec3<T>& previous_normal, T dt) noexcept {
+  SphereContact<T> g;
+  const std::size_t a = std::size_t(i), b = std::size_t(j);
+  g.distance = s.distance;
+  g.normal = s.normal;
+  const T ri = p.radius[a], rj = p.radius[b];
+  g.penetration = ri + rj - g.distance;
+  g.point = p.position[a] + (ri - g.penetration / 2) * g.normal;
+  const T alpha = (ri + rj) * s.inverse;
+  const Vec3<T> spin = rj * p.angular_velocity[b] + ri * p.angular_velocity[a];
+  const Vec3<T> rel = (p.velocity[b] - p.velocity[a]) * alpha - spin.cross(g.normal);
+  g.shear_increment = (rel - g.normal.dot(rel) * g.normal) * dt;
+  g.normal_rotation = previous_normal.cross(g.normal);
+  g.twist = (T(0.5) * dt * g.normal.dot(p.angular_velocity[a] + p.angular_velocity[b])) * g.normal;
+  return g;
+}
+
 template <class T, class State> class SortedBonds {
 public:
   std::vector<Pair> pair;          // ascending (i, j), i < j
@@ -148,7 +169,7 @@ private:
     if (!alive[k]) return {Vec3<T>::Zero(), Vec3<T>::Zero(), T(0)}; // the zeros Interactions::clear stores
     const Pair pr = pair[k];
     const Vec3<T> previous = normal[k];
-    SphereContact<T> g = sphere_contact(p, pr.i, pr.j, s, previous, dt);
+    SphereContact<T> g = bond_contact(p, pr.i, pr.j, s, previous, dt);
     if (previous[0] == T(0) && previous[1] == T(0) && previous[2] == T(0))
       g.normal_rotation.setZero(); // first step: nothing to carry over
     normal[k] = g.normal;
