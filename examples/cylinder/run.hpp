@@ -243,19 +243,22 @@ private:
   }
 
   /// The CPM law on one interaction (docs/cpm.md "Every step"); Fn n + Fs on i at the contact point
-  /// (a SphereForce: the kit takes the torques from the arms along the normal).
-  [[gnu::always_inline]] scene::SphereForce<T> cpm(scene::Pair pr, const scene::SphereContact<T>& g, Link& l) const {
+  /// (a SphereForce: the kit takes the torques from the arms along the normal). `law` is law_ or
+  /// the bond loop's own copy of it; pairs[k] is the interaction's pair.
+  [[gnu::always_inline]] scene::SphereForce<T> cpm(const CpmBond<T>& law, const std::vector<scene::Pair>& pairs, std::size_t k,
+                                                   const scene::SphereContact<T>& g, Link& l) const {
     scene::SphereForce<T> f;
     if (!l.cohesive && !l.touching) { // a candidate contact: CPM interaction only once touching
       if (g.penetration <= 0) return f;
       l.touching = true;
+      const scene::Pair pr = pairs[k];
       l.set_geometry(p_.radius[std::size_t(pr.i)], p_.radius[std::size_t(pr.j)], g.distance);
       l.cpm = {};
       l.eps_t.setZero();
     }
     const T eps_n = (g.distance - l.ref_length) * l.inv_length; // (d - L0) / L0
     const V3 eps_t = g.rotate_once(l.eps_t) + g.shear_increment * l.inv_length;
-    const CpmResult<T> r = l.cohesive ? law_.update(l.cpm, eps_n, eps_t) : law_.update_noncohesive(l.cpm, eps_n, eps_t);
+    const CpmResult<T> r = l.cohesive ? law.update(l.cpm, eps_n, eps_t) : law.update_noncohesive(l.cpm, eps_n, eps_t);
     if (r.status != Status::ok) return f;
     if (r.broken) { // Yade deletes the interaction; a contact may form again later
       l.touching = false;
@@ -343,9 +346,10 @@ private:
       top_.prepare(p_.size());
     }
     std::fill(drifts_.begin(), drifts_.end(), T(0));
-    const auto bond_law = [this](std::size_t k, const SphereContact<T>& g, Link& l)
-                              __attribute__((always_inline)) { return cpm(bonds_.pair[k], g, l); };
-    const auto contact_law = [this](std::size_t k, const SphereContact<T>& g, Link& l) { return cpm(contacts_.pair[k], g, l); };
+    // the bond law holds its own copy of the CPM constants (SortedBonds copies the law per part)
+    const auto bond_law = [this, law = law_](std::size_t k, const SphereContact<T>& g, Link& l)
+                              __attribute__((always_inline)) { return cpm(law, bonds_.pair, k, g, l); };
+    const auto contact_law = [this](std::size_t k, const SphereContact<T>& g, Link& l) { return cpm(law_, contacts_.pair, k, g, l); };
     const bool contacts = contacts_.size() > 0; // the same on every thread
     parallel_region(std::ptrdiff_t(interactions), [&] {
       bonds_.compute_in_team(p_, dt_, bond_law);

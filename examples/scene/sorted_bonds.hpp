@@ -27,10 +27,35 @@
 
 namespace icefrac::scene {
 
+/// Raw pointers to the particle fields the bond loop reads and writes. Through the vectors, a
+/// store of a force could change a vector's own pointer for all the compiler knows, which it
+/// then loads again for every access.
+template <class T> struct ParticleView {
+  const Vec3<T>* position;
+  const Vec3<T>* velocity;
+  const Vec3<T>* angular_velocity;
+  const T* radius;
+  Vec3<T>* force;
+  Vec3<T>* torque;
+  explicit ParticleView(Particles<T>& p) noexcept
+      : position(p.position.data()), velocity(p.velocity.data()), angular_velocity(p.angular_velocity.data()),
+        radius(p.radius.data()), force(p.force.data()), torque(p.torque.data()) {}
+};
+
+/// sphere_normal() on a view (the same operations).
+template <class T> [[gnu::always_inline]] inline SphereNormal<T> sphere_normal(const ParticleView<T>& p, int i, int j) noexcept {
+  SphereNormal<T> s;
+  const Vec3<T> d = p.position[std::size_t(j)] - p.position[std::size_t(i)];
+  s.distance = d.norm();
+  s.inverse = s.distance > T(0) ? T(1) / s.distance : T(0);
+  s.normal = s.distance > T(0) ? Vec3<T>(d * s.inverse) : Vec3<T>::UnitX();
+  return s;
+}
+
 /// sphere_contact() with the two spins' terms in one cross product, (r_j w_j + r_i w_i) x n
 /// instead of w_j x (r_j n) + w_i x (r_i n): the same relative velocity, rounded differently.
 template <class T>
-[[gnu::always_inline]] inline SphereContact<T> bond_contact(const Particles<T>& p, int i, int j, const SphereNormal<T>& s,
+[[gnu::always_inline]] inline SphereContact<T> bond_contact(const ParticleView<T>& p, int i, int j, const SphereNormal<T>& s,
                                                              const Vec3<T>& previous_normal, T dt) noexcept {
   SphereContact<T> g;
   const std::size_t a = std::size_t(i), b = std::size_t(j);
@@ -164,21 +189,33 @@ private:
     Vec3<T> force, c;
     T half;
   };
+  // the bonds' arrays, as raw pointers for the reason of ParticleView
+  struct Arrays {
+    const Pair* pair;
+    State* state;
+    Vec3<T>* normal;
+    std::uint8_t* alive;
+  };
   template <class Law>
-  [[gnu::always_inline]] Share bond(const Particles<T>& p, T dt, Law& law, std::size_t k, const SphereNormal<T>& s) {
-    if (!alive[k]) return {Vec3<T>::Zero(), Vec3<T>::Zero(), T(0)}; // the zeros Interactions::clear stores
-    const Pair pr = pair[k];
-    const Vec3<T> previous = normal[k];
+  [[gnu::always_inline]] static Share bond(const ParticleView<T>& p, const Arrays& a, T dt, Law& law, std::size_t k,
+                                           const SphereNormal<T>& s) {
+    if (!a.alive[k]) return {Vec3<T>::Zero(), Vec3<T>::Zero(), T(0)}; // the zeros Interactions::clear stores
+    const Pair pr = a.pair[k];
+    const Vec3<T> previous = a.normal[k];
     SphereContact<T> g = bond_contact(p, pr.i, pr.j, s, previous, dt);
     if (previous[0] == T(0) && previous[1] == T(0) && previous[2] == T(0))
       g.normal_rotation.setZero(); // first step: nothing to carry over
-    normal[k] = g.normal;
-    const SphereForce<T> r = law(k, static_cast<const SphereContact<T>&>(g), state[k]);
-    if (!r.keep) alive[k] = 0;
+    a.normal[k] = g.normal;
+    const SphereForce<T> r = law(k, static_cast<const SphereContact<T>&>(g), a.state[k]);
+    if (!r.keep) a.alive[k] = 0;
     return {r.force, g.normal.cross(r.force), g.penetration / 2};
   }
 
-  template <class Law> void compute_part(Particles<T>& p, T dt, Law& law, std::size_t t) {
+  template <class Law> void compute_part(Particles<T>& particles, T dt, const Law& shared_law, std::size_t t) {
+    Law law = shared_law; // a local copy: the stores cannot change what it holds (a law's constants)
+    const ParticleView<T> p(particles);
+    const Arrays a{pair.data(), state.data(), normal.data(), alive.data()};
+    const Pair* const pairs = a.pair;
     const int lo = cut_[t], hi = cut_[t + 1];
     for (int q = lo; q < hi; ++q) {
       p.force[std::size_t(q)].setZero();
@@ -187,8 +224,8 @@ private:
     // the cross bonds whose j this part owns: their k come first in each such j's sum
     for (const Incoming& in : incoming_[t]) {
       const std::size_t k = in.k;
-      const Pair pr = pair[k];
-      const Share b = bond(p, dt, law, k, alive[k] ? sphere_normal(p, pr.i, pr.j) : SphereNormal<T>{});
+      const Pair pr = pairs[k];
+      const Share b = bond(p, a, dt, law, k, a.alive[k] ? sphere_normal(p, pr.i, pr.j) : SphereNormal<T>{});
       p.force[std::size_t(pr.j)] -= b.force;
       p.torque[std::size_t(pr.j)] += (p.radius[std::size_t(pr.j)] - b.half) * b.c;
       record_[in.record] = {b.force, (p.radius[std::size_t(pr.i)] - b.half) * b.c};
@@ -202,9 +239,9 @@ private:
     for (std::size_t b0 = begin; b0 < end; b0 += block) {
       const std::size_t b1 = std::min(end, b0 + block);
       for (std::size_t k = b0; k < b1; ++k)
-        if (alive[k] && pair[k].j < hi) s[k - b0] = sphere_normal(p, pair[k].i, pair[k].j);
+        if (a.alive[k] && pairs[k].j < hi) s[k - b0] = sphere_normal(p, pairs[k].i, pairs[k].j);
       for (std::size_t k = b0; k < b1; ++k) {
-        const Pair pr = pair[k];
+        const Pair pr = pairs[k];
         if (pr.j >= hi) continue; // a cross bond: j's part computes it
         if (pr.i != current) {
           if (current >= 0) {
@@ -215,7 +252,7 @@ private:
           f = p.force[std::size_t(current)];
           tq = p.torque[std::size_t(current)];
         }
-        const Share b = bond(p, dt, law, k, s[k - b0]);
+        const Share b = bond(p, a, dt, law, k, s[k - b0]);
         p.force[std::size_t(pr.j)] -= b.force;
         p.torque[std::size_t(pr.j)] += (p.radius[std::size_t(pr.j)] - b.half) * b.c;
         f += b.force;
