@@ -78,7 +78,7 @@ public:
   std::vector<Pair> pair;          // ascending (i, j), i < j
   std::vector<State> state;
   std::vector<Vec3<T>> normal;     // last step's normal (sphere geometry)
-  std::vector<std::uint8_t> alive; // 2 before a bond's first step, 1 after it, 0 once the law said keep = false
+  std::vector<std::uint8_t> alive; // 0 once the law said keep = false
 
   std::size_t size() const noexcept { return pair.size(); }
 
@@ -91,7 +91,7 @@ public:
     pair.push_back(pr);
     state.push_back(s);
     normal.push_back(Vec3<T>::Zero());
-    alive.push_back(2);
+    alive.push_back(1);
     stale_ = true;
   }
 
@@ -104,7 +104,7 @@ public:
         pair[w] = pair[k];
         state[w] = std::move(state[k]);
         normal[w] = normal[k];
-        alive[w] = alive[k];
+        alive[w] = 1;
       }
       ++w;
     }
@@ -166,7 +166,7 @@ public:
 
   std::size_t live() const noexcept {
     std::size_t n = 0;
-    for (auto a : alive) n += a != 0;
+    for (auto a : alive) n += a;
     return n;
   }
 
@@ -199,14 +199,12 @@ private:
   template <class Law>
   [[gnu::always_inline]] static Share bond(const ParticleView<T>& p, const Arrays& a, T dt, Law& law, std::size_t k,
                                            const SphereNormal<T>& s) {
-    const std::uint8_t live = a.alive[k];
-    if (!live) return {Vec3<T>::Zero(), Vec3<T>::Zero(), T(0)}; // the zeros Interactions::clear stores
+    if (!a.alive[k]) return {Vec3<T>::Zero(), Vec3<T>::Zero(), T(0)}; // the zeros Interactions::clear stores
     const Pair pr = a.pair[k];
-    SphereContact<T> g = bond_contact(p, pr.i, pr.j, s, a.normal[k], dt);
-    if (live == 2) { // first step: nothing to carry over (Interactions tests for its zero normal)
-      g.normal_rotation.setZero();
-      a.alive[k] = 1;
-    }
+    const Vec3<T> previous = a.normal[k];
+    SphereContact<T> g = bond_contact(p, pr.i, pr.j, s, previous, dt);
+    if (previous[0] == T(0) && previous[1] == T(0) && previous[2] == T(0))
+      g.normal_rotation.setZero(); // first step: nothing to carry over
     a.normal[k] = g.normal;
     const SphereForce<T> r = law(k, static_cast<const SphereContact<T>&>(g), a.state[k]);
     if (!r.keep) a.alive[k] = 0;
