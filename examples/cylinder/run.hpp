@@ -257,7 +257,7 @@ private:
       l.eps_t.setZero();
     }
     const T eps_n = (g.distance - l.ref_length) * l.inv_length; // (d - L0) / L0
-    const V3 eps_t = g.rotate_once(l.eps_t) + g.shear_increment * l.inv_length;
+    const V3 eps_t = g.rotate(l.eps_t) + g.shear_increment * l.inv_length;
     const CpmResult<T> r = l.cohesive ? law.update(l.cpm, eps_n, eps_t) : law.update_noncohesive(l.cpm, eps_n, eps_t);
     if (r.status != Status::ok) return f;
     if (r.broken) { // Yade deletes the interaction; a contact may form again later

@@ -54,10 +54,6 @@ template <class T> struct SphereContact {
     v -= v.cross(twist);
     return v;
   }
-  /// rotate() in one cross product, v - v x (normal_rotation + twist): it drops the product of
-  /// the two rotations, second order in the step's angles (about 1e-7 rad a step in the
-  /// cylinder, so a relative 1e-14 of v), and rounds differently.
-  Vec3<T> rotate_once(const Vec3<T>& v) const noexcept { return v - v.cross(normal_rotation + twist); }
 };
 
 /// The normal and distance of two spheres (the first part of sphere_contact).

@@ -52,10 +52,9 @@ template <class T> [[gnu::always_inline]] inline SphereNormal<T> sphere_normal(c
   return s;
 }
 
-/// sphere_contact() with the two spins' terms in one cross product, (r_j w_j + r_i w_i) x n
-/// instead of w_j x (r_j n) + w_i x (r_i n): the same relative velocity, rounded differently.
+/// sphere_contact() on a view (the same operations).
 template <class T>
-[[gnu::always_inline]] inline SphereContact<T> bond_contact(const ParticleView<T>& p, int i, int j, const SphereNormal<T>& s,
+[[gnu::always_inline]] inline SphereContact<T> sphere_contact(const ParticleView<T>& p, int i, int j, const SphereNormal<T>& s,
                                                              const Vec3<T>& previous_normal, T dt) noexcept {
   SphereContact<T> g;
   const std::size_t a = std::size_t(i), b = std::size_t(j);
@@ -65,8 +64,8 @@ template <class T>
   g.penetration = ri + rj - g.distance;
   g.point = p.position[a] + (ri - g.penetration / 2) * g.normal;
   const T alpha = (ri + rj) * s.inverse;
-  const Vec3<T> spin = rj * p.angular_velocity[b] + ri * p.angular_velocity[a];
-  const Vec3<T> rel = (p.velocity[b] - p.velocity[a]) * alpha - spin.cross(g.normal);
+  const Vec3<T> rel = (p.velocity[b] - p.velocity[a]) * alpha - p.angular_velocity[b].cross(rj * g.normal) -
+                      p.angular_velocity[a].cross(ri * g.normal);
   g.shear_increment = (rel - g.normal.dot(rel) * g.normal) * dt;
   g.normal_rotation = previous_normal.cross(g.normal);
   g.twist = (T(0.5) * dt * g.normal.dot(p.angular_velocity[a] + p.angular_velocity[b])) * g.normal;
@@ -202,7 +201,7 @@ private:
     if (!a.alive[k]) return {Vec3<T>::Zero(), Vec3<T>::Zero(), T(0)}; // the zeros Interactions::clear stores
     const Pair pr = a.pair[k];
     const Vec3<T> previous = a.normal[k];
-    SphereContact<T> g = bond_contact(p, pr.i, pr.j, s, previous, dt);
+    SphereContact<T> g = sphere_contact(p, pr.i, pr.j, s, previous, dt);
     if (previous[0] == T(0) && previous[1] == T(0) && previous[2] == T(0))
       g.normal_rotation.setZero(); // first step: nothing to carry over
     a.normal[k] = g.normal;

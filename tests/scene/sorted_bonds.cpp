@@ -38,7 +38,7 @@ template <class T> struct Run {
   std::vector<Vec3<T>> x, w;
 };
 
-// sorted: SortedBonds cut into `parts` parts; else Interactions with its incidence sums (parts 0: no step)
+// sorted: SortedBonds cut into `parts` parts; else Interactions with its incidence sums
 template <class T> Run<T> run(int threads, bool sorted, int parts) {
   set_threads(threads);
   const auto saved = parallel_threshold;
@@ -62,7 +62,7 @@ template <class T> Run<T> run(int threads, bool sorted, int parts) {
   const T dt = T(2e-7);
   int step = 0;
   const auto law = spring<T>(T(2e5), T(1e5), step);
-  for (step = 0; step < (parts > 0 ? 120 : 0); ++step) {
+  for (step = 0; step < 120; ++step) {
     if (step == 60) { // the ended bonds go
       bonds.compact();
       list.compact();
@@ -85,9 +85,9 @@ template <class T> Run<T> run(int threads, bool sorted, int parts) {
 }
 } // namespace sorted_bonds_test
 
-TEMPLATE_TEST_CASE("bonds summed in the bond loop: the same bits on any partition and thread count", "[scene][determinism]", float, double) {
+TEMPLATE_TEST_CASE("bonds summed in the bond loop give the incidence sums bit for bit", "[scene][determinism]", float, double) {
   using T = TestType;
-  const sorted_bonds_test::Run<T> ref = sorted_bonds_test::run<T>(1, true, 1);
+  const sorted_bonds_test::Run<T> ref = sorted_bonds_test::run<T>(1, false, 1);
   REQUIRE(ref.x.size() > 50);
   for (int threads : {1, 2})
     for (int parts : {1, 2, 3}) {
@@ -96,27 +96,6 @@ TEMPLATE_TEST_CASE("bonds summed in the bond loop: the same bits on any partitio
       CHECK(r.x == ref.x);
       CHECK(r.w == ref.w);
     }
-}
-
-// The sums are Interactions::sum's, in its order; the geometry takes the two spins' terms in one
-// cross product (bond_contact), which rounds differently: the motions agree to round-off.
-TEMPLATE_TEST_CASE("bonds summed in the bond loop move as the incidence sums do", "[scene]", float, double) {
-  using T = TestType;
-  const sorted_bonds_test::Run<T> list = sorted_bonds_test::run<T>(1, false, 1), sorted = sorted_bonds_test::run<T>(2, true, 2);
-  REQUIRE(list.x.size() == sorted.x.size());
-  const sorted_bonds_test::Run<T> start = sorted_bonds_test::run<T>(1, false, 0);
-  T moved = 0, dx = 0, spin = 0, dw = 0;
-  for (std::size_t q = 0; q < list.x.size(); ++q) {
-    moved = std::max(moved, (list.x[q] - start.x[q]).norm());
-    dx = std::max(dx, (list.x[q] - sorted.x[q]).norm());
-    spin = std::max(spin, list.w[q].norm());
-    dw = std::max(dw, (list.w[q] - sorted.w[q]).norm());
-  }
-  const T tol = std::is_same_v<T, float> ? T(1e-3) : T(1e-9);
-  INFO("moved " << moved << ", position difference " << dx << ", spin " << spin << ", spin difference " << dw);
-  CHECK(moved > T(0));
-  CHECK(dx <= tol * moved);
-  CHECK(dw <= tol * spin);
 }
 
 TEST_CASE("bonds out of (i, j) order are refused", "[scene]") {
