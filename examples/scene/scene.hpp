@@ -17,6 +17,8 @@
 //     lid.move(dt);                                          // lid.reaction: force on the plate
 //   }
 //
+// A scene whose bonds never change pairs after the first step may keep them in SortedBonds
+// (sorted_bonds.hpp), which sums each particle's bonds in the bond loop (the cylinder's step).
 // 2D scenes (discs) set Newton::planar; non-spherical bodies use Interactions::compute with
 // their own geometry and set principal inertia (the integrator then solves Euler's equations).
 // Output: OutputFile, write_file_atomic, CsvWriter, Progress, plot_csv (output.hpp); the
@@ -31,4 +33,5 @@
 #include "parallel.hpp"
 #include "particles.hpp"
 #include "plates.hpp"
+#include "sorted_bonds.hpp"
 #include "vtk.hpp"
