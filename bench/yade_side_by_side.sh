@@ -46,6 +46,8 @@ for m in ("tension", "compression"):
     row(f"strain at {m} peak", y[m]['strain_at_peak'], i[m]['strain_at_peak'], "{:.4e}")
     row(f"steps to half the {m} peak", y[m]['steps'], i[m]['steps'], "{:d}")
     row(f"ns per bond-step ({m}, 1 thread)", y[m]['ns_per_bond_step'], i[m]['ns_per_bond_step'], "{:.1f}")
+    if 'cpu_ns_per_bond_step' in y[m]:
+        row(f"CPU ns per bond-step ({m}, 1 thread)", y[m]['cpu_ns_per_bond_step'], i[m]['cpu_ns_per_bond_step'], "{:.1f}")
 ry = abs(y['compression']['peak_stress_pa'] / y['tension']['peak_stress_pa'])
 ri = abs(i['compression']['peak_stress_pa'] / i['tension']['peak_stress_pa'])
 row("compressive / tensile strength", ry, ri, "{:.3f}")

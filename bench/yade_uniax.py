@@ -46,7 +46,7 @@ def run(mode):
     is2aabb.aabbEnlargeFactor = 1.
     bonds = sum(1 for i in O.interactions if i.isReal)
     peak, eps_peak = 0., 0.
-    t0 = time.time()
+    t0, c0 = time.time(), time.process_time()  # process CPU time too: on a shared machine wall time counts the others' turns
     while True:  # the stop rule of icefrac-cylinder: half the peak, once past eps0/4; or |strain| 5e-3
         O.run(10, True)  # avgStress is refreshed every stressUpdateInterval = 10 steps
         s, e = strainer.avgStress, strainer.strain
@@ -54,10 +54,10 @@ def run(mode):
             peak, eps_peak = s, e
         if (abs(s) < .5 * abs(peak) and abs(e) > abs(eps_peak) and abs(e) > eps0 / 4) or abs(e) > 5e-3 or O.iter > 400000:
             break
-    wall = time.time() - t0
+    wall, cpu = time.time() - t0, time.process_time() - c0
     res = dict(mode=mode, particles=len(O.bodies), bonds=bonds, steps=O.iter, dt_s=O.dt, area_m2=area,
                peak_stress_pa=peak, strain_at_peak=eps_peak, wall_time_s=wall,
-               ns_per_bond_step=wall * 1e9 / (O.iter * bonds), axis=axis, neg=len(neg), pos=len(pos))
+               ns_per_bond_step=wall * 1e9 / (O.iter * bonds), cpu_ns_per_bond_step=cpu * 1e9 / (O.iter * bonds), axis=axis, neg=len(neg), pos=len(pos))
     json.dump(res, open(out + '/yade_%s.json' % mode, 'w'), indent=1)
     print(res)
 
