@@ -116,6 +116,8 @@ public:
   void prepare(std::size_t n_particles, int parts) {
     parts = std::max(1, parts);
     if (!stale_ && n_particles_ == n_particles && parts_ == parts) return;
+    // 32-bit bond and record indices
+    check::require(size() < (std::size_t(1) << 31), "bonds", double(size()), "[0, 2^31)");
     n_particles_ = n_particles;
     parts_ = parts;
     // part t owns particles [cut_[t], cut_[t + 1]) and the bonds whose i it owns, from first_[t]
