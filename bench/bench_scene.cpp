@@ -9,6 +9,7 @@
 #include "../examples/scene/interactions.hpp"
 #include "../examples/scene/ordering.hpp"
 #include "../examples/scene/packing.hpp"
+#include "../examples/scene/sorted_bonds.hpp"
 
 #include <icefrac/bond/cpm.hpp>
 #include <icefrac/bond/cpm_ice.hpp>
@@ -136,6 +137,34 @@ template <class T> void cpm_interaction_pass(benchmark::State& state, bool curve
   state.counters["bytes_per_bond"] = bytes;
   state.counters["stream_fraction"] = bytes * bond_steps / seconds / stream_bandwidth();
 }
+// The same pass with the bonds in SortedBonds (the cylinder driver's): each particle's sums in
+// the bond loop, no force record or incidence pass; the same forces bit for bit.
+template <class T> void BM_cpm_sorted_pass(benchmark::State& state) {
+  set_threads(1);
+  Specimen<T> sp;
+  SortedBonds<T, Bond<T>> bonds;
+  for (std::size_t k = 0; k < sp.bonds.size(); ++k) bonds.add(sp.bonds.pair[k], sp.bonds.state[k]);
+  const auto law = CpmBond<T>::make(grinevich2023_ice<T>());
+  const T dt = T(1.3e-6);
+  const auto cpm = [law](std::size_t, const SphereContact<T>& g, Bond<T>& b) __attribute__((always_inline)) {
+    SphereForce<T> f;
+    const Vec3<T> eps_t = g.rotate(b.eps_t) + g.shear_increment * b.inv_length;
+    const CpmResult<T> r = law.update(b.cpm, (g.distance - b.length) * b.inv_length, eps_t);
+    b.cpm = r.state;
+    b.eps_t = eps_t;
+    f.force = b.area * (r.sigma_n * g.normal + r.sigma_t);
+    return f;
+  };
+  bonds.prepare(sp.p.size(), 1);
+  for (auto _ : state) {
+    bonds.compute_in_team(sp.p, dt, cpm);
+    benchmark::DoNotOptimize(sp.p.force[0]);
+  }
+  state.SetItemsProcessed(state.iterations() * std::int64_t(bonds.size()));
+  state.counters["bonds"] = double(bonds.size());
+}
+BENCHMARK_TEMPLATE(BM_cpm_sorted_pass, double);
+
 // particles numbered along the Morton curve (the drivers' order) ...
 template <class T> void BM_cpm_interaction_pass(benchmark::State& state) { cpm_interaction_pass<T>(state, true); }
 // ... and in the packing's own (random) order, to show what the numbering is worth
