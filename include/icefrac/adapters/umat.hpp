@@ -62,6 +62,7 @@
 #include <array>
 #include <concepts>
 #include <cstddef>
+#include <cstdio>
 #include <span>
 #include <string>
 #include <type_traits>
@@ -101,12 +102,11 @@ inline void check_sizes(int ndi, int nshr, int ntens, int nstatv, int needed) {
   check::require(ndi == 3, "NDI", ndi, "3 (3D, plane strain, axisymmetric; plane stress is not supported)");
   check::require(nshr == 3 || nshr == 1, "NSHR", nshr, "3 (3D) or 1 (plane strain, axisymmetric)");
   check::require(ntens == ndi + nshr, "NTENS", ntens, "NDI + NSHR");
-  std::string range = "["; // appended piece by piece: GCC 12 misreads "..." + std::string (-Wrestrict)
-  range += std::to_string(needed);
-  range += ", inf) (DEPVAR ";
-  range += std::to_string(needed);
-  range += ": the packed material state)";
-  check::require(nstatv >= needed, "NSTATV", nstatv, range.c_str());
+  // snprintf, not std::to_string: libstdc++'s to_string brings a GNU-unique digit table, a second
+  // global symbol of libicefrac_umat.so beside umat_ (examples/umat/check_exports.cmake)
+  char range[96];
+  std::snprintf(range, sizeof range, "[%d, inf) (DEPVAR %d: the packed material state)", needed, needed);
+  check::require(nstatv >= needed, "NSTATV", nstatv, range);
 }
 
 /// The first n Abaqus components, the missing shears zero.
