@@ -222,6 +222,8 @@ void update_batch(const Material<Elastic, Inelastic, Integrator>& mat, std::size
                   const ResultArrays<typename Elastic::scalar_type>& res) noexcept {
   using T = typename Elastic::scalar_type;
   using M = Material<Elastic, Inelastic, Integrator>;
+  static_assert(M::State::internal_count == 0,
+                "update_batch: StateArrays hold no internal variables; a hardening material updates point by point");
   constexpr bool is_elastic_only = std::is_void_v<Inelastic>;
 
   const std::size_t tangent_stride = res.tangent_stride ? res.tangent_stride : n;
