@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace icefrac::scene {
@@ -63,9 +64,14 @@ template <class T> struct SphereNormal {
   T inverse;      // 1 / distance [1/m] (0 for coincident centres)
 };
 
+/// The scalar type of a particle storage P: Particles<T>, or any view with the same members
+/// indexable by particle (sorted_bonds.hpp's ParticleView).
+template <class P> using particle_scalar_t = std::remove_cvref_t<decltype(std::declval<const P&>().radius[0])>;
+
 /// The part of sphere_contact with the long latencies (a sqrt and a division): computed for a
 /// block of interactions before the rest, so that the processor overlaps them.
-template <class T> [[gnu::always_inline]] inline SphereNormal<T> sphere_normal(const Particles<T>& p, int i, int j) noexcept {
+template <class P, class T = particle_scalar_t<P>>
+[[gnu::always_inline]] inline SphereNormal<T> sphere_normal(const P& p, int i, int j) noexcept {
   SphereNormal<T> s;
   const Vec3<T> d = p.position[std::size_t(j)] - p.position[std::size_t(i)];
   s.distance = d.norm();
@@ -80,8 +86,8 @@ template <class T> [[gnu::always_inline]] inline SphereNormal<T> sphere_normal(c
 /// with its default avoidGranularRatcheting, after McNamara et al.): the translation difference
 /// scaled by (r_i + r_j) / distance and the spins acting on the radii, not on the contact-point
 /// arms, so that a closed cycle of rotations and normal motions leaves no shear behind.
-template <class T>
-[[gnu::always_inline]] inline SphereContact<T> sphere_contact(const Particles<T>& p, int i, int j, const SphereNormal<T>& s,
+template <class P, class T = particle_scalar_t<P>>
+[[gnu::always_inline]] inline SphereContact<T> sphere_contact(const P& p, int i, int j, const SphereNormal<T>& s,
                                                                const Vec3<T>& previous_normal, T dt) noexcept {
   SphereContact<T> g;
   const std::size_t a = std::size_t(i), b = std::size_t(j);

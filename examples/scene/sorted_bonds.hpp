@@ -42,35 +42,7 @@ template <class T> struct ParticleView {
         radius(p.radius.data()), force(p.force.data()), torque(p.torque.data()) {}
 };
 
-/// sphere_normal() on a view (the same operations).
-template <class T> [[gnu::always_inline]] inline SphereNormal<T> sphere_normal(const ParticleView<T>& p, int i, int j) noexcept {
-  SphereNormal<T> s;
-  const Vec3<T> d = p.position[std::size_t(j)] - p.position[std::size_t(i)];
-  s.distance = d.norm();
-  s.inverse = s.distance > T(0) ? T(1) / s.distance : T(0);
-  s.normal = s.distance > T(0) ? Vec3<T>(d * s.inverse) : Vec3<T>::UnitX();
-  return s;
-}
-
-/// sphere_contact() on a view (the same operations).
-template <class T>
-[[gnu::always_inline]] inline SphereContact<T> sphere_contact(const ParticleView<T>& p, int i, int j, const SphereNormal<T>& s,
-                                                             const Vec3<T>& previous_normal, T dt) noexcept {
-  SphereContact<T> g;
-  const std::size_t a = std::size_t(i), b = std::size_t(j);
-  g.distance = s.distance;
-  g.normal = s.normal;
-  const T ri = p.radius[a], rj = p.radius[b];
-  g.penetration = ri + rj - g.distance;
-  g.point = p.position[a] + (ri - g.penetration / 2) * g.normal;
-  const T alpha = (ri + rj) * s.inverse;
-  const Vec3<T> rel = (p.velocity[b] - p.velocity[a]) * alpha - p.angular_velocity[b].cross(rj * g.normal) -
-                      p.angular_velocity[a].cross(ri * g.normal);
-  g.shear_increment = (rel - g.normal.dot(rel) * g.normal) * dt;
-  g.normal_rotation = previous_normal.cross(g.normal);
-  g.twist = (T(0.5) * dt * g.normal.dot(p.angular_velocity[a] + p.angular_velocity[b])) * g.normal;
-  return g;
-}
+// sphere_normal() and sphere_contact() (interactions.hpp) read a ParticleView as they read Particles.
 
 template <class T, class State> class SortedBonds {
 public:
