@@ -84,7 +84,7 @@ FrozenReturn<T, 0> frozen_return(const Y& y, const Inelastic& inel, const Vec3<T
 /// Backward Euler on the internal variables: q_{n+1} solves R(q) = q - q_n - evolve(q, d eps_p(q)) = 0,
 /// d eps_p(q) = D^-1 (sigma_tr - sigma(q)) from the return at fixed q. Newton, with
 /// dR/dq = I - d evolve/dq + (d evolve/d eps_p) D^-1 (d sigma/dq), the last factor from the
-/// return's sensitivity (principal_return.hpp). The tangent adds the path through q:
+/// return's sensitivity (StressSensitivity, active_sets.hpp). The tangent adds the path through q:
 /// d sigma/d sigma_tr = Q + (d sigma/dq) (dR/dq)^-1 (d evolve/d eps_p) D^-1 (I - Q).
 template <class H, class Inelastic, class T, int N>
 FrozenReturn<T, N> hardening_return(const H& h, const Inelastic& inel, const InternalVariables<T, N>& q_n,
