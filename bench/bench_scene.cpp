@@ -106,20 +106,26 @@ template <class T> struct Specimen {
   }
 };
 
+/// One bond of the pass: the CPM law on the bond's strains, the force at the contact point
+/// (torques from the arms, as the cylinder driver's law).
+template <class T>
+[[gnu::always_inline]] inline SphereForce<T> cpm_bond_force(const CpmBond<T>& law, const SphereContact<T>& g, Bond<T>& b) noexcept {
+  SphereForce<T> f;
+  const Vec3<T> eps_t = g.rotate(b.eps_t) + g.shear_increment * b.inv_length;
+  const CpmResult<T> r = law.update(b.cpm, (g.distance - b.length) * b.inv_length, eps_t);
+  b.cpm = r.state;
+  b.eps_t = eps_t;
+  f.force = b.area * (r.sigma_n * g.normal + r.sigma_t);
+  return f;
+}
+
 template <class T> void cpm_interaction_pass(benchmark::State& state, bool curve) {
   set_threads(1);
   Specimen<T> sp(curve);
   const auto law = CpmBond<T>::make(grinevich2023_ice<T>());
   const T dt = T(1.3e-6);
-  const auto cpm = [&](std::size_t, const SphereContact<T>& g, Bond<T>& b) __attribute__((always_inline)) {
-    SphereForce<T> f; // at the contact point, torques from the arms (as the cylinder driver's law)
-    const Vec3<T> eps_t = g.rotate(b.eps_t) + g.shear_increment * b.inv_length;
-    const CpmResult<T> r = law.update(b.cpm, (g.distance - b.length) * b.inv_length, eps_t);
-    b.cpm = r.state;
-    b.eps_t = eps_t;
-    f.force = b.area * (r.sigma_n * g.normal + r.sigma_t);
-    return f;
-  };
+  const auto cpm = [&](std::size_t, const SphereContact<T>& g, Bond<T>& b)
+                       __attribute__((always_inline)) { return cpm_bond_force(law, g, b); };
   const double t0 = cpu_seconds();
   for (auto _ : state) {
     reset_forces(sp.p);
@@ -146,15 +152,8 @@ template <class T> void BM_cpm_sorted_pass(benchmark::State& state) {
   for (std::size_t k = 0; k < sp.bonds.size(); ++k) bonds.add(sp.bonds.pair[k], sp.bonds.state[k]);
   const auto law = CpmBond<T>::make(grinevich2023_ice<T>());
   const T dt = T(1.3e-6);
-  const auto cpm = [law](std::size_t, const SphereContact<T>& g, Bond<T>& b) __attribute__((always_inline)) {
-    SphereForce<T> f;
-    const Vec3<T> eps_t = g.rotate(b.eps_t) + g.shear_increment * b.inv_length;
-    const CpmResult<T> r = law.update(b.cpm, (g.distance - b.length) * b.inv_length, eps_t);
-    b.cpm = r.state;
-    b.eps_t = eps_t;
-    f.force = b.area * (r.sigma_n * g.normal + r.sigma_t);
-    return f;
-  };
+  const auto cpm = [law](std::size_t, const SphereContact<T>& g, Bond<T>& b)
+                         __attribute__((always_inline)) { return cpm_bond_force(law, g, b); };
   bonds.prepare(sp.p.size(), 1);
   for (auto _ : state) {
     bonds.compute_in_team(sp.p, dt, cpm);

@@ -111,6 +111,29 @@ template <class T>
   return sphere_contact(p, i, j, sphere_normal(p, i, j), previous_normal, dt);
 }
 
+/// Drops the entries whose alive flag is 0 from four parallel arrays, keeping the order of the
+/// others (Interactions and SortedBonds); true when any was dropped.
+template <class Pairs, class States, class Normals, class Alive>
+bool compact_alive(Pairs& pair, States& state, Normals& normal, Alive& alive) {
+  const std::size_t n = alive.size();
+  std::size_t w = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!alive[k]) continue;
+    if (w != k) {
+      pair[w] = pair[k];
+      state[w] = std::move(state[k]);
+      normal[w] = normal[k];
+      alive[w] = 1;
+    }
+    ++w;
+  }
+  pair.resize(w);
+  state.resize(w);
+  normal.resize(w);
+  alive.resize(w);
+  return w != n;
+}
+
 template <class T, class State> class Interactions {
 public:
   std::vector<Pair> pair;
@@ -212,19 +235,7 @@ public:
 
   /// Drops the interactions whose law ended them, keeping the order of the others.
   void compact() {
-    std::size_t w = 0;
-    for (std::size_t k = 0; k < size(); ++k) {
-      if (!alive[k]) continue;
-      if (w != k) {
-        pair[w] = pair[k];
-        state[w] = std::move(state[k]);
-        normal[w] = normal[k];
-        alive[w] = 1;
-      }
-      ++w;
-    }
-    if (w != size()) stale_ = true;
-    pair.resize(w); state.resize(w); normal.resize(w); alive.resize(w);
+    if (compact_alive(pair, state, normal, alive)) stale_ = true;
   }
 
   std::size_t live() const noexcept {

@@ -68,19 +68,7 @@ public:
 
   /// Drops the bonds whose law ended them, keeping the order of the others.
   void compact() {
-    std::size_t w = 0;
-    for (std::size_t k = 0; k < size(); ++k) {
-      if (!alive[k]) continue;
-      if (w != k) {
-        pair[w] = pair[k];
-        state[w] = std::move(state[k]);
-        normal[w] = normal[k];
-        alive[w] = 1;
-      }
-      ++w;
-    }
-    if (w != size()) stale_ = true;
-    pair.resize(w); state.resize(w); normal.resize(w); alive.resize(w);
+    if (compact_alive(pair, state, normal, alive)) stale_ = true;
   }
 
   /// Cuts the particles into `parts` parts of about equal bond counts (the threads of the
