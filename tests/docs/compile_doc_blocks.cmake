@@ -30,8 +30,8 @@ file(MAKE_DIRECTORY ${WORK_DIR})
 file(GLOB pages RELATIVE ${SOURCE_DIR} ${SOURCE_DIR}/docs/*.md)
 list(PREPEND pages README.md)
 
-# CMake lists split at ';' and do not split inside brackets: code gets placeholders, put back
-# when a source is written
+# CMake lists split at ';' and do not split inside brackets: the code carries escape tokens
+# (@SEMI@, @LB@, @RB@) through the lists, turned back into characters when a source is written
 function(unmask in out)
   string(REPLACE "@SEMI@" ";" s "${in}")
   string(REPLACE "@LB@" "[" s "${s}")
