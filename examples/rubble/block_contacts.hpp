@@ -89,4 +89,28 @@ template <class T> void Rubble<T>::search() {
   bonded_dirty_ = false;
 }
 
+/// The pairs of bonds that ended, merged into the contact list in pair order (as search() orders
+/// it) with fresh histories. No search is needed: the other pairs' candidacy does not depend on
+/// the bonds, and a pair that search() would have left out (beyond the margin) only costs a
+/// contact that carries no force.
+template <class T> void Rubble<T>::admit(std::vector<scene::Pair>& pairs) {
+  std::sort(pairs.begin(), pairs.end());
+  scene::Interactions<T, ContactState<T>> next;
+  next.reserve(contacts_.size() + pairs.size());
+  std::size_t old = 0;
+  for (const scene::Pair& pr : pairs) {
+    for (; old < contacts_.size() && contacts_.pair[old] < pr; ++old) {
+      next.add(contacts_.pair[old], contacts_.state[old]);
+      next.normal.back() = contacts_.normal[old];
+    }
+    if (old < contacts_.size() && contacts_.pair[old] == pr) continue; // already a candidate
+    next.add(pr, {});
+  }
+  for (; old < contacts_.size(); ++old) {
+    next.add(contacts_.pair[old], contacts_.state[old]);
+    next.normal.back() = contacts_.normal[old];
+  }
+  contacts_ = std::move(next);
+}
+
 } // namespace icefrac::rubble

@@ -179,10 +179,10 @@ template <class T> std::pair<Vec3<T>, Vec3<T>> Rubble<T>::hydro(std::size_t q) c
 
 template <class T> std::pair<Vec3<T>, Vec3<T>> Rubble<T>::hydro(std::size_t q, const Mat3<T>& R) const noexcept {
   const Block<T>& b = field_.blocks[q];
-  // corner c's arm is +-ax +-ay +-az with ax = h_x R e_x etc.; each node carries an eighth of the
-  // block (volume h_x h_y h_z, footprint h_x h_y / 2: hex_node's L_ex L_ey L_ez / 8, L_ex L_ey / 8)
+  const PreparedColumn<T>& column = columns_[q];
+  // corner c's arm is +-ax +-ay +-az with ax = h_x R e_x etc.
   const Vec3<T> ax = b.half[0] * R.col(0), ay = b.half[1] * R.col(1), az = b.half[2] * R.col(2);
-  const T volume = b.half[0] * b.half[1] * b.half[2], foot = b.half[0] * b.half[1] / T(2), half = b.half[2];
+  const T half = b.half[2];
   const Vec3<T>& v = p_.velocity[q];
   const Vec3<T>& w = p_.angular_velocity[q];
   const T z = p_.position[q][2];
@@ -191,10 +191,10 @@ template <class T> std::pair<Vec3<T>, Vec3<T>> Rubble<T>::hydro(std::size_t q, c
     const Vec3<T> arm = ((c & 1) ? ax : Vec3<T>(-ax)) + ((c & 2) ? ay : Vec3<T>(-ay)) + ((c & 4) ? az : Vec3<T>(-az));
     const T vz = v[2] + (w[0] * arm[1] - w[1] * arm[0]); // (v + w x arm)_z
     const T z_node = z + arm[2];
-    const HydroForce<T> h = hydro_.column((c & 4) ? z_node - half : z_node, half, volume, foot, vz); // top nodes: the half below
-    Fz += h.total;
-    Mx += arm[1] * h.total; // arm x (0, 0, f)
-    My -= arm[0] * h.total;
+    const T f = column.total((c & 4) ? z_node - half : z_node, vz); // top nodes: the half below
+    Fz += f;
+    Mx += arm[1] * f; // arm x (0, 0, f)
+    My -= arm[0] * f;
   }
   return {Vec3<T>(T(0), T(0), Fz), Vec3<T>(Mx, My, T(0))};
 }

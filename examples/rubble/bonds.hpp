@@ -15,6 +15,42 @@ template <class T> void Rubble<T>::rotations() {
   });
 }
 
+/// A bond's 4 points at once, as the coefficients of an Eigen array (su = -1, -1, +1, +1 and sv = -1, +1, -1, +1,
+/// as point()), while all are intact, on the TSLC's linear rise and below the crushing cap: what
+/// the bonds of a sheet at rest do. The same law and the same forces as the point-by-point path,
+/// but its sums are taken in Eigen's order. Returns false, changing nothing, for any other
+/// bond (and with the work book, which needs each point's force).
+template <class T>
+bool Rubble<T>::rising_points(BondState<T>& s, const BondGeometry<T>& g, const BondLaw<T>& law,
+                              const std::array<Vec3<T>, 3>& frame, const std::array<Vec3<T>, 3>& offsets, Vec3<T>& total,
+                              Vec3<T>& fu, Vec3<T>& fv) const noexcept {
+  using V = Eigen::Array<T, 4, 1>;
+  if (opt_.work_book) return false;
+  for (const CohesiveState<T>& st : s.point)
+    if (st.failed) return false;
+  const auto& [n, t1, t2] = frame;
+  const auto& [d0, du, dv] = offsets;
+  const V su(T(-1), T(-1), T(1), T(1)), sv(T(-1), T(1), T(-1), T(1));
+  std::array<V, 3> d; // point separations, by component
+  for (int c = 0; c < 3; ++c) d[std::size_t(c)] = (V::Constant(d0[c]) + su * du[c]) + sv * dv[c];
+  const auto dot = [&](const Vec3<T>& e) -> V { return (d[0] * e[0] + d[1] * e[1]) + d[2] * e[2]; };
+  V lmax;
+  for (int l = 0; l < 4; ++l) lmax[l] = s.point[std::size_t(l)].lambda_max;
+  std::array<V, 3> traction;
+  if (!law.update_rising(lmax, {dot(t1), dot(t2), V(dot(n) - Eigen::Map<const V>(s.closure.data()))}, traction)) return false;
+  const V fn = g.share * traction[2];
+  if (opt_.crushing && (fn < -g.cap).any()) return false;
+  const V fs1 = g.share * traction[0], fs2 = g.share * traction[1];
+  for (int c = 0; c < 3; ++c) {
+    const V F = (fs1 * t1[c] + fs2 * t2[c]) + fn * n[c];
+    total[c] = F.sum();
+    fu[c] = (su * F).sum();
+    fv[c] = (sv * F).sum();
+  }
+  for (int l = 0; l < 4; ++l) s.point[std::size_t(l)].lambda_max = lmax[l];
+  return true;
+}
+
 /// Each bond's 4 points through the mixed-mode TSLC law (parallel over bonds), the compression
 /// cap C_x on each point's share of the face, the work and dissipation books, then the sums.
 template <class T> void Rubble<T>::bond_forces() {
@@ -24,17 +60,23 @@ template <class T> void Rubble<T>::bond_forces() {
     const BondLaw<T>& law = laws_[g.law];
     const std::size_t i = std::size_t(pr.i), j = std::size_t(pr.j);
     s.dissipated = T(0);
-    s.work = T(0);
     s.crushed = T(0);
+    if (opt_.work_book) s.work = T(0);
     if (eroded_[i] | eroded_[j] | loose_[i] | loose_[j]) { // a block crushed away or loose takes its bonds with it
       out.keep = false;
       return out;
     }
     const Mat3<T>& Ri = rot_[i];
     const Mat3<T>& Rj = rot_[j];
-    // the face normal n0 = +-e_axis turned by each block, averaged: R n0 is +- a column of R
+    // the bond frame: the face normal n0 = +-e_axis turned by each block, averaged (R n0 is +- a
+    // column of R), and two tangents from the blocks' u axes made orthogonal to it, so that a
+    // point's separation has its normal and shear parts without a square root or a division
     Vec3<T> n = g.sign * Ri.col(g.axis) + g.sign * Rj.col(g.axis);
     n.normalize();
+    Vec3<T> t1 = Ri.col(g.u) + Rj.col(g.u);
+    t1 -= t1.dot(n) * n;
+    t1.normalize();
+    const Vec3<T> t2 = n.cross(t1);
     // point q on block i is x_i + R_i mid_i + su qu R_i e_u + sv qv R_i e_v (and so on j): the
     // separation j - i of point q is d0 + su du + sv dv, its position c + su mu + sv mv
     const Vec3<T> ci = Ri * g.mid_i, cj = Rj * g.mid_j;
@@ -42,46 +84,49 @@ template <class T> void Rubble<T>::bond_forces() {
     const Vec3<T> vi = g.qv * Ri.col(g.v), vj = g.qv * Rj.col(g.v);
     const Vec3<T> d0 = (p_.position[j] - p_.position[i]) + (cj - ci); // the centre distance first: no cancellation on coordinates
     const Vec3<T> du = uj - ui, dv = vj - vi;
+    // sum F_q, sum su F_q, sum sv F_q over the points: the force and what the moment needs
+    Vec3<T> total, fu, fv;
     int failed = 0;
-    // point q at separation d: its force on i (j feels the opposite), zero when it has failed
-    const auto point = [&](int q, const Vec3<T>& d) -> Vec3<T> {
-      CohesiveState<T>& st = s.point[std::size_t(q)];
-      if (st.failed) {
-        ++failed;
-        return Vec3<T>::Zero();
-      }
-      const T dn = d.dot(n);
-      const Vec3<T> dt = d - dn * n;
-      const T dtn = dt.norm();
-      T& closure = s.closure[std::size_t(q)];
-      // the law per unit area; the point's force is its share of the face times the traction
-      const CohesiveResult<T> r = law.update(st, Vec3<T>(dtn, T(0), dn - closure));
-      if (r.status != Status::ok) return Vec3<T>::Zero(); // non-finite pose: no force, state kept
-      T fs = g.share * r.traction[0], fn = g.share * r.traction[2];
-      const T dissipated = g.share * r.dissipated;
-      if (!(std::isfinite(fs) && std::isfinite(fn) && std::isfinite(dissipated))) return Vec3<T>::Zero(); // overflowed: as above
-      if (opt_.crushing && fn < -g.cap) { // the bulk yields in compression at C_x (perfectly plastic)
-        const T elastic = -g.cap / (law.compression_stiffness() * g.share); // (k A)/4 == k (A/4): a power of 2
-        const T next = dn - elastic;
-        s.crushed += g.cap * (closure - next); // closure only grows more negative here
-        closure = next;
-        fn = -g.cap;
-      }
-      const T ft = dtn > T(0) ? fs / dtn : T(0);
-      const Vec3<T> F = ft * dt + fn * n;
-      s.dissipated += dissipated;
-      // work into the bond on this step's separation increment (trapezoidal rule)
-      s.work += (F + s.last_force[std::size_t(q)]).dot(d - s.last[std::size_t(q)]) / T(2);
-      s.last[std::size_t(q)] = d;
-      s.last_force[std::size_t(q)] = F;
-      st = r.state;
-      if (st.failed) ++failed;
-      return F;
-    };
-    const Vec3<T> dm = d0 - du, dp = d0 + du; // su = -1, +1
-    const Vec3<T> F0 = point(0, dm - dv), F1 = point(1, dm + dv), F2 = point(2, dp - dv), F3 = point(3, dp + dv);
-    const Vec3<T> total = (F0 + F1) + (F2 + F3);
-    const Vec3<T> fu = (F2 + F3) - (F0 + F1), fv = (F1 + F3) - (F0 + F2); // sum su F, sum sv F
+    if (!rising_points(s, g, law, {n, t1, t2}, {d0, du, dv}, total, fu, fv)) {
+      // point q at separation d: its force on i (j feels the opposite), zero when it has failed
+      const auto point = [&](int q, const Vec3<T>& d) -> Vec3<T> {
+        CohesiveState<T>& st = s.point[std::size_t(q)];
+        if (st.failed) {
+          ++failed;
+          return Vec3<T>::Zero();
+        }
+        const T dn = d.dot(n);
+        T& closure = s.closure[std::size_t(q)];
+        // the law per unit area in the bond frame; the point's force is its share of the face times the traction
+        const CohesiveResult<T> r = law.update(st, Vec3<T>(d.dot(t1), d.dot(t2), dn - closure));
+        if (r.status != Status::ok) return Vec3<T>::Zero(); // non-finite pose: no force, state kept
+        T fn = g.share * r.traction[2];
+        const T dissipated = g.share * r.dissipated;
+        if (!(std::isfinite(fn) && std::isfinite(dissipated))) return Vec3<T>::Zero(); // overflowed: as above
+        if (opt_.crushing && fn < -g.cap) { // the bulk yields in compression at C_x (perfectly plastic)
+          const T elastic = -g.cap / (law.compression_stiffness() * g.share); // (k A)/4 == k (A/4): a power of 2
+          const T next = dn - elastic;
+          s.crushed += g.cap * (closure - next); // closure only grows more negative here
+          closure = next;
+          fn = -g.cap;
+        }
+        const Vec3<T> F = (g.share * r.traction[0]) * t1 + (g.share * r.traction[1]) * t2 + fn * n;
+        s.dissipated += dissipated;
+        if (opt_.work_book) { // work into the bond on this step's separation increment (trapezoidal rule)
+          s.work += (F + s.last_force[std::size_t(q)]).dot(d - s.last[std::size_t(q)]) / T(2);
+          s.last[std::size_t(q)] = d;
+          s.last_force[std::size_t(q)] = F;
+        }
+        st = r.state;
+        if (st.failed) ++failed;
+        return F;
+      };
+      const Vec3<T> dm = d0 - du, dp = d0 + du; // su = -1, +1
+      const Vec3<T> F0 = point(0, dm - dv), F1 = point(1, dm + dv), F2 = point(2, dp - dv), F3 = point(3, dp + dv);
+      total = (F0 + F1) + (F2 + F3);
+      fu = (F2 + F3) - (F0 + F1);
+      fv = (F1 + F3) - (F0 + F2);
+    }
     out.force = total;
     out.point = (p_.position[i] + ci + p_.position[j] + cj) / T(2);
     // about that centre: sum (su mu + sv mv) x F_q, mu = (ui + uj)/2, mv = (vi + vj)/2
@@ -92,7 +137,7 @@ template <class T> void Rubble<T>::bond_forces() {
   T dsum = 0, wsum = 0, csum = 0;
   for (std::size_t k = 0; k < bonds_.size(); ++k) {
     dsum += bonds_.state[k].dissipated;
-    wsum += bonds_.state[k].work;
+    if (opt_.work_book) wsum += bonds_.state[k].work;
     csum += bonds_.state[k].crushed;
   }
   bond_dissipated_ += dsum;

@@ -23,6 +23,9 @@ template <class T> void Rubble<T>::build() {
     const std::size_t q = p_.add(b.centre, b.contact_radius, opt_.mass_scaling * m, opt_.mass_scaling * I);
     mass_phys_.push_back(m);
     inertia_phys_.push_back(I);
+    // each corner node carries an eighth of the block: volume h_x h_y h_z, footprint h_x h_y / 2
+    // (hex_node's L_ex L_ey L_ez / 8, L_ex L_ey / 8) over half the height
+    columns_.push_back(hydro_.prepare(b.half[2], b.half.prod(), b.half[0] * b.half[1] / T(2)));
     if (b.boundary) p_.prescribe(q, Vec3<T>::Zero()); // at rest in the drifting frame
   }
   // the strength scatter gives each face its own strengths
@@ -74,10 +77,7 @@ template <class T> void Rubble<T>::build() {
     reach2_[q] = reach * reach;
   }
   newton_ = scene::Newton<T>::make(T(0));
-  // cubes have isotropic inertia but their bond arms must turn: orientations always integrated
-  // (the kit's flag was renamed orient_spheres -> orientations; accept either)
-  if constexpr (requires(scene::Newton<T>& nw) { nw.orient_spheres = true; }) newton_.orient_spheres = true;
-  else newton_.orientations = true;
+  newton_.orientations = true; // cubes have isotropic inertia but their bond arms must turn
   margin_ = T(0.2) * min_contact_radius();
   dt_ = stable_step();
   search();

@@ -23,8 +23,8 @@
 //   forces reset; each block's rotation matrix; bonds (parallel over bonds); contacts (parallel
 //   over pairs); assembly per block in ascending interaction order; structure, hydro, mass
 //   damping (parallel over blocks, each writing its own slot); panel sums in block order;
-//   leapfrog; failed bonds dropped; the contact list rebuilt when a block has moved half the
-//   search margin or a bond has failed.
+//   leapfrog; failed bonds dropped and their pairs admitted to the contact list; the contact list
+//   rebuilt when a block has moved half the search margin.
 //
 // This file declares the scene and its step; the jobs of a step have a file each (README.md,
 // "Files"), included at the end.
@@ -62,6 +62,7 @@ template <class T> struct RunOptions {
   bool crushing = true;        ///< bulk compressive strength C_x caps compression (seed 001 eq 6-7)
   T erosion = T(1);            ///< a block crushed against the structure through this fraction of its extent is eroded [-]
   bool pile_up = true;         ///< the ice of a crushed-through block piles up beside the wall instead of vanishing (body_forces.hpp)
+  bool work_book = false;      ///< keep bond_work(), the trapezoidal work of the bond forces: a check of the law's own dissipation that costs a sixth of the bond step
 };
 
 /// What a bond's step needs of its face, in the blocks' initial frames (constant): the 4 points
@@ -80,11 +81,12 @@ template <class T> struct BondGeometry {
 template <class T> struct BondState {
   int face = -1;
   std::array<CohesiveState<T>, 4> point{};
-  T dissipated = T(0); ///< this step [J]
-  T work = T(0);       ///< this step: force times separation increment [J]
-  T crushed = T(0);    ///< this step: plastic work of compression [J]
-  std::array<Vec3<T>, 4> last{Vec3<T>::Zero(), Vec3<T>::Zero(), Vec3<T>::Zero(), Vec3<T>::Zero()}; ///< separation at the previous step [m]
   std::array<T, 4> closure{T(0), T(0), T(0), T(0)}; ///< plastic normal closure of each point (<= 0) [m]
+  T dissipated = T(0); ///< this step [J]
+  T crushed = T(0);    ///< this step: plastic work of compression [J]
+  // the work book (RunOptions::work_book), after what every step touches
+  T work = T(0);       ///< this step: force times separation increment [J]
+  std::array<Vec3<T>, 4> last{Vec3<T>::Zero(), Vec3<T>::Zero(), Vec3<T>::Zero(), Vec3<T>::Zero()}; ///< separation at the previous step [m]
   std::array<Vec3<T>, 4> last_force{Vec3<T>::Zero(), Vec3<T>::Zero(), Vec3<T>::Zero(), Vec3<T>::Zero()}; ///< on i at the previous step [N]
 };
 
@@ -125,14 +127,16 @@ public:
     bond_forces();
     contact_forces();
     body_forces();
-    scene::leapfrog(p_, newton_, dt_);
+    scene::leapfrog(p_, newton_, dt_, rot_);
     ++steps_;
     time_ = dt_ * T(steps_);
     structure_y_ = -opt_.drift_speed * dt_ * T(steps_); // no accumulated rounding
-    const std::size_t before = bonds_.size();
+    ended_.clear();
+    for (std::size_t k = 0; k < bonds_.size(); ++k)
+      if (!bonds_.alive[k]) ended_.push_back(bonds_.pair[k]);
     bonds_.compact();
-    if (bonds_.size() != before) bonded_dirty_ = true;
     if (bonded_dirty_ || moved_beyond_margin()) search();
+    else if (!ended_.empty()) admit(ended_);
   }
 
   // --- what a driver or a test reads ---
@@ -156,7 +160,7 @@ public:
   const Panels& panel_forces() const noexcept { return panels_; } ///< this step, [N], pressing each panel
   Vec3<T> structure_force() const noexcept { return structure_force_; } ///< on the structure, all contacts [N]
   T bond_dissipation() const noexcept { return bond_dissipated_; } ///< cumulative [J]
-  T bond_work() const noexcept { return bond_work_; }                ///< cumulative work into bonds [J]
+  T bond_work() const noexcept { return bond_work_; }                ///< cumulative work into bonds [J] (0 without RunOptions::work_book)
   T physical_mass(std::size_t q) const noexcept { return mass_phys_[q]; }
   T crushing_dissipation() const noexcept { return crush_dissipated_; } ///< cumulative, bonds and structure [J]
   std::size_t eroded() const noexcept {
@@ -206,10 +210,13 @@ private:
   // bonds.hpp
   void rotations();
   void bond_forces();
+  bool rising_points(BondState<T>& s, const BondGeometry<T>& g, const BondLaw<T>& law, const std::array<Vec3<T>, 3>& frame,
+                     const std::array<Vec3<T>, 3>& offsets, Vec3<T>& total, Vec3<T>& fu, Vec3<T>& fv) const noexcept;
   // block_contacts.hpp
   void contact_forces();
   bool moved_beyond_margin() const noexcept;
   void search();
+  void admit(std::vector<scene::Pair>& pairs);
   // body_forces.hpp
   void body_forces();
   std::pair<Footprint<T>, T> footprint(std::size_t q) const noexcept;
@@ -227,12 +234,14 @@ private:
   scene::Particles<T> p_;
   std::vector<T> mass_phys_;
   std::vector<Vec3<T>> inertia_phys_;
+  std::vector<PreparedColumn<T>> columns_; ///< each block's corner columns in the water
   std::vector<Mat3<T>> rot_; ///< each block's rotation matrix on this step (orientation fixed until the leapfrog)
   std::vector<BondLaw<T>> laws_;          ///< the distinct bond laws (without scatter: a handful)
   std::vector<BondGeometry<T>> geometry_; ///< per face
   scene::Interactions<T, BondState<T>> bonds_;
   scene::Interactions<T, ContactState<T>> contacts_;
   std::vector<scene::Pair> bonded_;
+  std::vector<scene::Pair> ended_; ///< the bonds that ended on this step
   scene::NeighbourSearch<T> searcher_;
   std::vector<Vec3<T>> searched_at_;
   std::vector<TangentialSpring<T, 3>> wall_springs_;

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <vector>
 
 namespace icefrac::scene {
 
@@ -40,6 +41,19 @@ namespace detail {
 template <class T> [[gnu::always_inline]] inline T damping_factor(T v, T less, T more) noexcept {
   return v > T(0) ? less : (v < T(0) ? more : T(1));
 }
+/// The unit quaternion of the turn by angle = |w| dt [rad] about w: (cos h, sin h w/|w|), h = angle/2.
+/// A step's angle is small: below h = 1e-3 the series sin h = h (1 - h^2/6 (1 - h^2/20)) and
+/// cos h = 1 - h^2/2 (1 - h^2/12) are exact to rounding (the first terms left out are below
+/// 1e-20 of the kept ones), and sin h w/|w| = (dt/2)(...) w needs neither sin, cos nor a division.
+template <class T> Eigen::Quaternion<T> turn(const Vec3<T>& w, T angle, T dt) noexcept {
+  const T h = angle / T(2);
+  if (h < T(1e-3)) {
+    const T h2 = h * h;
+    const Vec3<T> v = (dt / T(2) * (T(1) - h2 / T(6) * (T(1) - h2 / T(20)))) * w;
+    return Eigen::Quaternion<T>(T(1) - h2 / T(2) * (T(1) - h2 / T(12)), v[0], v[1], v[2]);
+  }
+  return Eigen::Quaternion<T>(Eigen::AngleAxis<T>(angle, w.normalized()));
+}
 } // namespace detail
 
 /// One step of particle q: v(t + dt/2) = v(t - dt/2) + dt a(t), x(t + dt) = x(t) + dt v(t + dt/2)
@@ -48,7 +62,10 @@ template <class T> [[gnu::always_inline]] inline T damping_factor(T v, T less, T
 /// rotations alike, as Yade's cundallDamp2nd. Blocked degrees of freedom keep their velocity.
 /// Reads and writes particle q only, so a driver may call it in its own loop over particles
 /// (right after q's force is summed: one pass over the particles instead of two).
-template <class T> [[gnu::always_inline]] inline void integrate(Particles<T>& p, const Newton<T>& nw, T dt, std::size_t q) noexcept {
+/// `rotation`, when given, is q's orientation as a matrix (a driver that built it this step).
+template <class T>
+[[gnu::always_inline]] inline void integrate(Particles<T>& p, const Newton<T>& nw, T dt, std::size_t q,
+                                             const Mat3<T>* rotation = nullptr) noexcept {
   Vec3<T>& v = p.velocity[q];
   Vec3<T>& w = p.angular_velocity[q];
   const std::uint8_t blocked = p.blocked[q];
@@ -64,7 +81,7 @@ template <class T> [[gnu::always_inline]] inline void integrate(Particles<T>& p,
     if (I[0] == I[1] && I[1] == I[2]) {
       alpha = p.torque[q] / I[0]; // sphere: the gyroscopic term of eq 4 vanishes
     } else {                      // body frame, explicit Euler equations (seed 002 eq 4)
-      const Mat3<T> R = p.orientation[q].toRotationMatrix();
+      const Mat3<T> R = rotation ? *rotation : p.orientation[q].toRotationMatrix();
       const Vec3<T> wb = R.transpose() * w;
       const Vec3<T> mb = R.transpose() * p.torque[q] - wb.cross(I.cwiseProduct(wb));
       alpha = R * mb.cwiseQuotient(I);
@@ -82,15 +99,19 @@ template <class T> [[gnu::always_inline]] inline void integrate(Particles<T>& p,
   const Vec3<T>& I = p.inertia[q];
   const bool sphere = I[0] == I[1] && I[1] == I[2];
   const T angle = (sphere && !nw.orientations) ? T(0) : w.norm() * dt;
-  if (angle > T(0)) {
-    const Eigen::Quaternion<T> dq(Eigen::AngleAxis<T>(angle, w.normalized()));
-    p.orientation[q] = (dq * p.orientation[q]).normalized();
-  }
+  if (angle > T(0)) p.orientation[q] = (detail::turn(w, angle, dt) * p.orientation[q]).normalized();
 }
 
 /// integrate() for every particle (parallel over particles).
 template <class T> void leapfrog(Particles<T>& p, const Newton<T>& nw, T dt) {
   parallel_for(std::ptrdiff_t(p.size()), [&](std::ptrdiff_t q) { integrate(p, nw, dt, std::size_t(q)); });
+}
+
+/// leapfrog() with every particle's orientation given as a matrix (rotations[q]).
+template <class T> void leapfrog(Particles<T>& p, const Newton<T>& nw, T dt, const std::vector<Mat3<T>>& rotations) {
+  parallel_for(std::ptrdiff_t(p.size()), [&](std::ptrdiff_t q) {
+    integrate(p, nw, dt, std::size_t(q), &rotations[std::size_t(q)]);
+  });
 }
 
 /// Yade's PWaveTimeStep: min over particles of r / sqrt(E / rho) [s], rho from each particle's

@@ -84,6 +84,7 @@ TEMPLATE_TEST_CASE("one cohesive bond pulled apart dissipates G times its area",
   for (int mode = 0; mode < 2; ++mode) { // 0: opening (mode I), 1: sliding (mode II)
     RunOptions<T> opt;
     opt.structure = false; // the two blocks sit on the lighthouse's axis
+    opt.work_book = true;
     Rubble<T> r(blocks_field<T>({cube<T>(Vec3<T>(-b / 2, T(0), T(0)), b), cube<T>(Vec3<T>(b / 2, T(0), T(0)), b)}, b), m, opt);
     REQUIRE(r.bonds() == 1);
     const Face<T>& f = r.field().faces.front();

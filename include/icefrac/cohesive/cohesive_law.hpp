@@ -39,6 +39,7 @@
 #include "icefrac/core/tensor.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <concepts>
 #include <limits>
@@ -73,6 +74,12 @@ concept MixedModeLaw = requires(const M m, const CohesiveModes<T>& d, T c2, T s2
   { m.lengths(d, c2, s2) } noexcept -> std::same_as<UltimateLengths<T>>;
 };
 
+/// Optional, for speed: (1/L_I, 1/L_II) [1/m] without the two divisions of inverting lengths().
+template <class M, class T>
+concept HasInverseLengths = requires(const M m, const CohesiveModes<T>& d, T c2, T s2) {
+  { m.inverse_lengths(d, c2, s2) } noexcept -> std::same_as<UltimateLengths<T>>;
+};
+
 /// TES = 0 with XMU > 0: power-law criterion (G_I/G_IC)^XMU + (G_II/G_IIC)^XMU = 1, i.e.
 ///   delta^F = (1 + beta^2)/A [(T/G_IC)^XMU + (S beta^2/G_IIC)^XMU]^(-1/XMU)   (seed 001 eq 9 as
 /// corrected in docs/references.md; written with c2, s2 so that beta -> inf needs no limit).
@@ -85,19 +92,24 @@ public:
   T exponent() const noexcept { return xmu_; }
 
   UltimateLengths<T> lengths(const CohesiveModes<T>& d, T c2, T s2) const noexcept { // seed 001 eq 9 (corrected)
-    const T a = c2 * d.normal_ratio, b = s2 * d.shear_ratio;
-    T sum; // the two common exponents without pow()
-    if (xmu_ == T(1))
-      sum = a + b;
-    else if (xmu_ == T(2))
-      sum = std::sqrt(a * a + b * b);
-    else
-      sum = std::pow(std::pow(a, xmu_) + std::pow(b, xmu_), T(1) / xmu_);
-    const T dF = d.inv_area / sum;
+    const T dF = d.inv_area / criterion(d, c2, s2);
     return {dF, dF};
+  }
+  /// (1/L_I, 1/L_II) [1/m] for T or for points in an Eigen::Array of T.
+  template <class V> UltimateLengths<V> inverse_lengths(const CohesiveModes<T>& d, const V& c2, const V& s2) const noexcept {
+    const V inv = d.area * criterion(d, c2, s2);
+    return {inv, inv};
   }
 
 private:
+  // [(c2 T/G_IC)^XMU + (s2 S/G_IIC)^XMU]^(1/XMU) [1/m], the two common exponents without pow()
+  template <class V> V criterion(const CohesiveModes<T>& d, const V& c2, const V& s2) const noexcept {
+    using std::pow, std::sqrt;
+    const V a = c2 * d.normal_ratio, b = s2 * d.shear_ratio;
+    if (xmu_ == T(1)) return a + b;
+    if (xmu_ == T(2)) return sqrt(a * a + b * b);
+    return pow(V(pow(a, xmu_) + pow(b, xmu_)), T(1) / xmu_);
+  }
   T xmu_;
 };
 
@@ -216,6 +228,7 @@ public:
               p.G_II / (A * p.shear_strength), // seed 001 eq 8
               T(1) / A, p.normal_strength / p.G_I, p.shear_strength / p.G_II};
     slope0_ = curve_.initial_slope();
+    if constexpr (HasLinearRise<Curve>) rise_end_ = curve_.rise_end();
     penalty_ = (T(1) + p.stfsf) * normal_stiffness();
     // derived: the curve's area and slope, the failure separations and the stiffnesses they give
     check::require(A > T(0) && A < T(1), "A_TSLC (of the curve)", A, "(0, 1)");
@@ -252,7 +265,7 @@ public:
 
   /// One step: separation (delta_1, delta_2, delta_3) [m] at the end of the step. Total, not
   /// incremental: the law is a function of the separation and of lambda_max.
-  CohesiveResult<T> update(const CohesiveState<T>& state, const Vec3<T>& separation) const noexcept {
+  [[gnu::always_inline]] inline CohesiveResult<T> update(const CohesiveState<T>& state, const Vec3<T>& separation) const noexcept {
     CohesiveResult<T> r;
     r.state = state;
     if (!all_finite(separation) || !std::isfinite(state.lambda_max)) {
@@ -266,47 +279,43 @@ public:
     if (state.failed) return r;
     const T d3 = separation[2];
     const T dI = d3 > T(0) ? d3 : T(0); // seed 001 eq 10
-    // direction of (delta_I, delta_II), delta_II = |(delta_1, delta_2)| (seed 001 eq 11), from the
-    // separation scaled by its largest component so that no square can overflow
+    // the squares of (delta_I, delta_II), delta_II = |(delta_1, delta_2)| (seed 001 eq 11), over m^2:
+    // m = 1 for a separation of a physical size, else its largest component, so that no square
+    // can under- or overflow (no sqrt is needed: only the squares enter lambda)
     const T e1 = std::abs(separation[0]), e2 = std::abs(separation[1]);
-    const T m = std::max(dI, std::max(e1, e2));
-    T a = T(1), b = T(0); // pure mode I when there is no separation (the traction is zero anyway)
-    if (m >= std::numeric_limits<T>::min()) {
-      const T inv = T(1) / m, u = separation[0] * inv, v = separation[1] * inv;
-      a = dI * inv;
-      b = std::sqrt(u * u + v * v);
-    } else if (m > T(0)) { // a subnormal separation: 1/m would overflow, so divide instead
-      const T u = separation[0] / m, v = separation[1] / m;
-      a = dI / m;
-      b = std::sqrt(u * u + v * v);
-    }
-    const T inv_n2 = T(1) / (a * a + b * b);
-    const UltimateLengths<T> L = mix_.lengths(modes_, a * a * inv_n2, b * b * inv_n2);
-    const T inv_LI = T(1) / L.normal, inv_LII = T(1) / L.shear;
-    const T an = a * inv_LI, bn = b * inv_LII;
-    const T q2 = an * an + bn * bn;
+    const T largest = std::max(dI, std::max(e1, e2));
+    Direction dir;
+    if (largest >= direct_min && largest <= direct_max)
+      dir = direction(T(1), dI * dI, separation[0] * separation[0] + separation[1] * separation[1]);
+    if (!(dir.q2 >= std::numeric_limits<T>::min() && dir.q2 <= std::numeric_limits<T>::max())) // tiny, huge or zero
+      dir = scaled_direction(separation, dI, largest);
+    const T m = dir.m, a2 = dir.a2, b2 = dir.b2, q2 = dir.q2;
+    const UltimateLengths<T>& iL = dir.inverse;
     r.lambda = m * std::sqrt(q2);
     const T lmax_old = state.lambda_max;
     const T lmax = r.lambda > lmax_old ? r.lambda : lmax_old;
     // energy per unit normalized dissipation for this direction: (T a^2/L_I + S b^2/L_II)/q^2
-    const T g = (modes_.normal_strength * a * an + modes_.shear_strength * b * bn) / q2;
+    const auto energy_scale = [&] {
+      return (modes_.normal_strength * a2 * iL.normal + modes_.shear_strength * b2 * iL.shear) / q2;
+    };
     // failure: what was left of the dissipation goes now. lambda carries a few roundings, so
     // within 8 eps of 1 counts as 1: a separation of exactly delta^F fails in float and double
     if (lmax >= T(1) - T(8) * std::numeric_limits<T>::epsilon()) {
       r.state = {T(1), true};
       const T dd = dissipation_between(lmax_old, T(1));
-      r.dissipated = dd > T(0) ? g * dd : T(0);
+      r.dissipated = dd > T(0) ? energy_scale() * dd : T(0);
       return r;
     }
-    const T s = lmax > T(0) ? curve_.value(lmax) / lmax : slope0_; // secant of the curve
-    const T kI = modes_.normal_strength * s * inv_LI, kII = modes_.shear_strength * s * inv_LII;
+    const bool rising = lmax <= rise_end_; // on the curve's linear rise: secant t'(0), no dissipation
+    const T s = rising ? slope0_ : (lmax > T(0) ? curve_.value(lmax) / lmax : slope0_); // secant of the curve
+    const T kI = modes_.normal_strength * s * iL.normal, kII = modes_.shear_strength * s * iL.shear;
     r.traction[0] = kII * separation[0];
     r.traction[1] = kII * separation[1];
     r.traction[2] = d3 > T(0) ? kI * d3 : penalty_ * d3;
     r.stored = (r.traction.dot(separation)) / T(2);
-    if (lmax > lmax_old) {
+    if (lmax > lmax_old && !rising) {
       const T dd = dissipation_between(lmax_old, lmax);
-      r.dissipated = dd > T(0) ? g * dd : T(0); // a difference of D may round below 0: never report it
+      r.dissipated = dd > T(0) ? energy_scale() * dd : T(0); // a difference of D may round below 0: never report it
     }
     r.state.lambda_max = lmax;
     // a closing far beyond any contact's (the penalty times 1e306 m) overflows: refuse it
@@ -316,6 +325,43 @@ public:
       r.status = Status::out_of_range;
     }
     return r;
+  }
+
+  /// update() for W points at once, the coefficients of an Eigen::Array<T, W, 1> (SIMD where
+  /// the machine has it), while every one stays on the curve's linear rise: what most points of
+  /// a scene at rest do. Point by point the operations of update() (the same tractions and
+  /// lambda_max), without the energies: nothing is dissipated on the rise, and the stored energy
+  /// is not computed. The caller passes points whose state has not failed. Returns false and
+  /// writes nothing when a point leaves the rise, has a separation outside the range where
+  /// update() needs no scaling, or is not finite: the caller then runs update() on each point.
+  template <int W>
+    requires HasLinearRise<Curve> &&
+             requires(const Mix m, const Eigen::Array<T, W, 1>& c) { m.inverse_lengths(CohesiveModes<T>{}, c, c); }
+  bool update_rising(Eigen::Array<T, W, 1>& lambda_max, const std::array<Eigen::Array<T, W, 1>, 3>& separation,
+                     std::array<Eigen::Array<T, W, 1>, 3>& traction) const noexcept {
+    using V = Eigen::Array<T, W, 1>;
+    const V& d1 = separation[0];
+    const V& d2 = separation[1];
+    const V& d3 = separation[2];
+    const V dI = d3.max(T(0)); // seed 001 eq 10
+    const V largest = dI.max(d1.abs()).max(d2.abs());
+    const V a2 = dI * dI, b2 = d1 * d1 + d2 * d2;
+    const V inv_n2 = (a2 + b2).inverse();
+    const UltimateLengths<V> iL = mix_.inverse_lengths(modes_, V(a2 * inv_n2), V(b2 * inv_n2));
+    const V q2 = a2 * iL.normal * iL.normal + b2 * iL.shear * iL.shear;
+    const V lambda = q2.sqrt();
+    const V lmax = (lambda > lambda_max).select(lambda, lambda_max);
+    const bool ok = ((largest >= direct_min) && (largest <= direct_max) && (d3.abs() <= direct_max) &&
+                     (q2 >= std::numeric_limits<T>::min()) && (q2 <= std::numeric_limits<T>::max()) &&
+                     (lambda_max >= T(0)) && (lmax <= rise_end_))
+                        .all();
+    if (!ok) return false;
+    const V kI = modes_.normal_strength * slope0_ * iL.normal, kII = modes_.shear_strength * slope0_ * iL.shear;
+    traction[0] = kII * d1;
+    traction[1] = kII * d2;
+    traction[2] = (d3 > T(0)).select(kI * d3, penalty_ * d3);
+    lambda_max = lmax;
+    return true;
   }
 
   /// update() for a bond of mid-plane area [m^2] >= 0: force = area * traction [N], energies [J].
@@ -345,11 +391,50 @@ public:
   }
 
 private:
+  // separations [m] whose squares are normal numbers; lambda is then computed unscaled unless
+  // its square still leaves the normal range (checked)
+  static constexpr T direct_min = sizeof(T) >= sizeof(double) ? T(1e-100) : T(1e-12);
+  static constexpr T direct_max = sizeof(T) >= sizeof(double) ? T(1e100) : T(1e12);
+
+  // the direction of (delta_I, delta_II) as their squares a2, b2 over m^2, with (1/L_I, 1/L_II)
+  // and q2 = (lambda/m)^2
+  struct Direction {
+    T m = T(1), a2 = T(0), b2 = T(0), q2 = T(0);
+    UltimateLengths<T> inverse{};
+  };
+  [[gnu::always_inline]] Direction direction(T m, T a2, T b2) const noexcept {
+    const T inv_n2 = T(1) / (a2 + b2);
+    const UltimateLengths<T> iL = inverse_lengths(a2 * inv_n2, b2 * inv_n2);
+    return {m, a2, b2, a2 * iL.normal * iL.normal + b2 * iL.shear * iL.shear, iL};
+  }
+  // the same from the separation scaled by its largest component: no square can overflow
+  [[gnu::noinline]] Direction scaled_direction(const Vec3<T>& separation, T dI, T m) const noexcept {
+    if (m >= std::numeric_limits<T>::min()) {
+      const T inv = T(1) / m, u = separation[0] * inv, v = separation[1] * inv, a = dI * inv;
+      return direction(m, a * a, u * u + v * v);
+    }
+    if (m > T(0)) { // a subnormal separation: 1/m would overflow, so divide instead
+      const T u = separation[0] / m, v = separation[1] / m, a = dI / m;
+      return direction(m, a * a, u * u + v * v);
+    }
+    return direction(T(0), T(1), T(0)); // pure mode I when there is no separation (the traction is zero anyway)
+  }
+
+  UltimateLengths<T> inverse_lengths(T c2, T s2) const noexcept {
+    if constexpr (HasInverseLengths<Mix, T>) {
+      return mix_.inverse_lengths(modes_, c2, s2);
+    } else {
+      const UltimateLengths<T> L = mix_.lengths(modes_, c2, s2);
+      return {T(1) / L.normal, T(1) / L.shear};
+    }
+  }
+
   Curve curve_;
   Mix mix_;
   CohesiveModes<T> modes_{};
   T slope0_{};
   T penalty_{};
+  T rise_end_{}; ///< below it the curve is its initial line (0 when the curve does not say)
 };
 
 } // namespace icefrac

@@ -45,6 +45,14 @@ concept HasDissipationBetween = requires(const C c, typename C::scalar_type a, t
   { c.dissipation_between(a, b) } noexcept -> std::convertible_to<typename C::scalar_type>;
 };
 
+/// Optional, for speed: the curve is the line t = initial_slope() lambda on [0, rise_end()]. There
+/// the secant is initial_slope() and nothing is dissipated (D' = 0 on a line through the origin),
+/// so the cohesive law skips the curve below it: most bonds of a scene never leave the rise.
+template <class C>
+concept HasLinearRise = requires(const C c) {
+  { c.rise_end() } noexcept -> std::convertible_to<typename C::scalar_type>;
+};
+
 namespace detail {
 template <class T> constexpr T clamp01(T x) noexcept { return x < T(0) ? T(0) : (x > T(1) ? T(1) : x); }
 /// length of [a, b] inside [lo, hi]
@@ -74,6 +82,7 @@ public:
   T area() const noexcept { return T(0.5); }
   T initial_slope() const noexcept { return T(1) / l1_; }
   T onset() const noexcept { return l1_; }
+  T rise_end() const noexcept { return l1_; }
   /// the rise dissipates nothing; the softening line has intercept 1/(1 - lambda_1)
   T dissipation_between(T a, T b) const noexcept {
     return detail::overlap(a, b, l1_, T(1)) / (T(2) * (T(1) - l1_));
@@ -111,6 +120,7 @@ public:
   T area() const noexcept { return (T(1) + l2_ - l1_) / T(2); }
   T initial_slope() const noexcept { return T(1) / l1_; }
   T onset() const noexcept { return l1_; }
+  T rise_end() const noexcept { return l1_; }
   /// rise: 0; plateau: 1/2 per unit lambda; softening line: intercept 1/(1 - lambda_2)
   T dissipation_between(T a, T b) const noexcept {
     return detail::overlap(a, b, l1_, l2_) / T(2) + detail::overlap(a, b, l2_, T(1)) / (T(2) * (T(1) - l2_));
@@ -170,6 +180,7 @@ public:
   T area() const noexcept { return area_; }
   T initial_slope() const noexcept { return T(1) / l1_; }
   T onset() const noexcept { return l1_; }
+  T rise_end() const noexcept { return l1_; }
   T decay() const noexcept { return k_; }
   /// rise: 0; on the exponential branch the difference of D (no linear piece to exploit)
   T dissipation_between(T a, T b) const noexcept {
@@ -247,6 +258,7 @@ public:
   T area() const noexcept { return cumulative_.back(); }
   T initial_slope() const noexcept { return slope_.front(); }
   T onset() const noexcept { return onset_; }
+  T rise_end() const noexcept { return x_[1]; } ///< the first segment starts at (0, 0)
   /// sum over the segments [a, b] crosses of (y_k - m_k x_k)/2 times the length inside each
   T dissipation_between(T a, T b) const noexcept {
     const T lo = detail::clamp01(a), hi = detail::clamp01(b);
@@ -306,6 +318,8 @@ private:
 
 static_assert(TractionSeparation<BilinearTslc<double>> && TractionSeparation<TrapezoidalTslc<float>> &&
               TractionSeparation<ExponentialTslc<double>> && TractionSeparation<TabulatedTslc<double>>);
+static_assert(HasLinearRise<BilinearTslc<float>> && HasLinearRise<TrapezoidalTslc<double>> &&
+              HasLinearRise<ExponentialTslc<double>> && HasLinearRise<TabulatedTslc<float>>);
 static_assert(HasDissipationBetween<BilinearTslc<float>> && HasDissipationBetween<TrapezoidalTslc<double>> &&
               HasDissipationBetween<ExponentialTslc<double>> && HasDissipationBetween<TabulatedTslc<float>>);
 

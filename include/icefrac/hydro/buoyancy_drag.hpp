@@ -28,6 +28,24 @@ template <class T> struct HydroForce {
   Status status = Status::ok;
 };
 
+/// column() for many nodes of one geometry (a block's 8 corners): the constants of eq 18-20 once,
+/// then per node the submerged fraction, two products and a select, with column()'s operations
+/// in column()'s order (the same bits). No status per node: non-finite input gives a non-finite
+/// total, which the caller checks once for the body.
+template <class T> struct PreparedColumn {
+  T waterline; ///< z_w [m]
+  T height;    ///< [m] > 0
+  T buoyancy;  ///< rho_w g V [N], fully submerged
+  T drag;      ///< -1/2 rho_w C_D A [kg/m]
+  T gravity;   ///< -rho_e g V [N]
+
+  T total(T z_bottom, T vz) const noexcept {
+    const T f = (waterline - z_bottom) / height;
+    const T submerged = f < T(0) ? T(0) : (f > T(1) ? T(1) : f);
+    return (buoyancy * submerged + (submerged > T(0) ? drag * std::abs(vz) * vz : T(0))) + gravity;
+  }
+};
+
 /// Which face of a hexahedron a node sits on (Fig 11 b: top, Fig 11 c: bottom).
 enum class HexFace { top, bottom };
 
@@ -83,6 +101,15 @@ public:
     }
     if (!(height > T(0))) r.status = Status::degenerate;
     return r;
+  }
+
+  /// The columns of height [m] > 0, volume [m^3] >= 0 and footprint [m^2] >= 0, all finite
+  /// (ParameterError otherwise), prepared for PreparedColumn::total.
+  PreparedColumn<T> prepare(T height, T volume, T footprint) const {
+    check::require(std::isfinite(height) && height > T(0), "height", height, "(0, inf) m");
+    check::require(std::isfinite(volume) && volume >= T(0), "volume", volume, "[0, inf) m^3");
+    check::require(std::isfinite(footprint) && footprint >= T(0), "footprint", footprint, "[0, inf) m^2");
+    return {z_w_, height, rho_w_ * g_ * volume, -T(0.5) * rho_w_ * C_D_ * footprint, -rho_e_ * g_ * volume};
   }
 
   /// One node of a hexahedron of edge lengths L_ex, L_ey, L_ez [m] (seed 001 eq 18-20 per node):
