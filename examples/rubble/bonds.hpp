@@ -72,10 +72,10 @@ template <class T> void Rubble<T>::bond_forces() {
     // column of R), and two tangents from the blocks' u axes made orthogonal to it, so that a
     // point's separation has its normal and shear parts without a square root or a division
     Vec3<T> n = g.sign * Ri.col(g.axis) + g.sign * Rj.col(g.axis);
-    n.normalize();
+    n *= T(1) / n.norm();
     Vec3<T> t1 = Ri.col(g.u) + Rj.col(g.u);
     t1 -= t1.dot(n) * n;
-    t1.normalize();
+    t1 *= T(1) / t1.norm();
     const Vec3<T> t2 = n.cross(t1);
     // point q on block i is x_i + R_i mid_i + su qu R_i e_u + sv qv R_i e_v (and so on j): the
     // separation j - i of point q is d0 + su du + sv dv, its position c + su mu + sv mv

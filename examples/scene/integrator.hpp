@@ -48,9 +48,10 @@ template <class T> [[gnu::always_inline]] inline T damping_factor(T v, T less, T
 template <class T> Eigen::Quaternion<T> turn(const Vec3<T>& w, T angle, T dt) noexcept {
   const T h = angle / T(2);
   if (h < T(1e-3)) {
-    const T h2 = h * h;
-    const Vec3<T> v = (dt / T(2) * (T(1) - h2 / T(6) * (T(1) - h2 / T(20)))) * w;
-    return Eigen::Quaternion<T>(T(1) - h2 / T(2) * (T(1) - h2 / T(12)), v[0], v[1], v[2]);
+    const T h2 = h * h; // the series' coefficients as products: they only correct below 1e-6
+    constexpr T sixth = T(1) / T(6), twentieth = T(1) / T(20), twelfth = T(1) / T(12);
+    const Vec3<T> v = (dt / T(2) * (T(1) - h2 * sixth * (T(1) - h2 * twentieth))) * w;
+    return Eigen::Quaternion<T>(T(1) - h2 / T(2) * (T(1) - h2 * twelfth), v[0], v[1], v[2]);
   }
   return Eigen::Quaternion<T>(Eigen::AngleAxis<T>(angle, w.normalized()));
 }
@@ -99,7 +100,11 @@ template <class T>
   const Vec3<T>& I = p.inertia[q];
   const bool sphere = I[0] == I[1] && I[1] == I[2];
   const T angle = (sphere && !nw.orientations) ? T(0) : w.norm() * dt;
-  if (angle > T(0)) p.orientation[q] = (detail::turn(w, angle, dt) * p.orientation[q]).normalized();
+  if (angle > T(0)) {
+    Eigen::Quaternion<T> next = detail::turn(w, angle, dt) * p.orientation[q];
+    next.coeffs() *= T(1) / next.norm(); // one division, not four
+    p.orientation[q] = next;
+  }
 }
 
 /// integrate() for every particle (parallel over particles).

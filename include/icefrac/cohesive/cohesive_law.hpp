@@ -337,7 +337,7 @@ public:
   template <int W>
     requires HasLinearRise<Curve> &&
              requires(const Mix m, const Eigen::Array<T, W, 1>& c) { m.inverse_lengths(CohesiveModes<T>{}, c, c); }
-  bool update_rising(Eigen::Array<T, W, 1>& lambda_max, const std::array<Eigen::Array<T, W, 1>, 3>& separation,
+  [[gnu::always_inline]] bool update_rising(Eigen::Array<T, W, 1>& lambda_max, const std::array<Eigen::Array<T, W, 1>, 3>& separation,
                      std::array<Eigen::Array<T, W, 1>, 3>& traction) const noexcept {
     using V = Eigen::Array<T, W, 1>;
     const V& d1 = separation[0];
