@@ -41,19 +41,30 @@ namespace detail {
 template <class T> [[gnu::always_inline]] inline T damping_factor(T v, T less, T more) noexcept {
   return v > T(0) ? less : (v < T(0) ? more : T(1));
 }
-/// The unit quaternion of the turn by angle = |w| dt [rad] about w: (cos h, sin h w/|w|), h = angle/2.
-/// A step's angle is small: below h = 1e-3 the series sin h = h (1 - h^2/6 (1 - h^2/20)) and
-/// cos h = 1 - h^2/2 (1 - h^2/12) are exact to rounding (the first terms left out are below
-/// 1e-20 of the kept ones), and sin h w/|w| = (dt/2)(...) w needs neither sin, cos nor a division.
-template <class T> Eigen::Quaternion<T> turn(const Vec3<T>& w, T angle, T dt) noexcept {
-  const T h = angle / T(2);
-  if (h < T(1e-3)) {
-    const T h2 = h * h; // the series' coefficients as products: they only correct below 1e-6
-    constexpr T sixth = T(1) / T(6), twentieth = T(1) / T(20), twelfth = T(1) / T(12);
+/// The unit quaternion of the turn by w dt: (cos h, sin h w/|w|), h = |w| dt/2. A step's angle is
+/// small: below h = 1e-3 the series sin h = h (1 - h^2/6 (1 - h^2/20)) and cos h = 1 - h^2/2
+/// (1 - h^2/12) are exact to rounding (the first terms left out are below 1e-20 of the kept ones),
+/// and sin h w/|w| = (dt/2)(...) w needs neither sin, cos, a square root nor a division.
+template <class T> Eigen::Quaternion<T> turn(const Vec3<T>& w, T dt) noexcept {
+  const T h2 = w.squaredNorm() * (dt * dt / T(4));
+  if (h2 < T(1e-6)) {
+    constexpr T sixth = T(1) / T(6), twentieth = T(1) / T(20), twelfth = T(1) / T(12); // they only correct below 1e-6
     const Vec3<T> v = (dt / T(2) * (T(1) - h2 * sixth * (T(1) - h2 * twentieth))) * w;
     return Eigen::Quaternion<T>(T(1) - h2 / T(2) * (T(1) - h2 * twelfth), v[0], v[1], v[2]);
   }
-  return Eigen::Quaternion<T>(Eigen::AngleAxis<T>(angle, w.normalized()));
+  return Eigen::Quaternion<T>(Eigen::AngleAxis<T>(w.norm() * dt, w.normalized()));
+}
+
+/// q / |q|. For a q within rounding of unit length (a product of unit quaternions), one Newton
+/// step of 1/sqrt at 1, q (1 - e/2) with e = |q|^2 - 1, whose error (3/8) e^2 is below half an ulp
+/// while |e| < sqrt(eps): no square root, no division.
+template <class T> Eigen::Quaternion<T> renormalized(const Eigen::Quaternion<T>& q) noexcept {
+  static const T near = std::sqrt(std::numeric_limits<T>::epsilon());
+  const T e = q.squaredNorm() - T(1);
+  Eigen::Quaternion<T> r = q;
+  if (std::abs(e) < near) r.coeffs() *= T(1) - e / T(2);
+  else r.normalize();
+  return r;
 }
 } // namespace detail
 
@@ -99,12 +110,8 @@ template <class T>
   p.position[q] += dt * v;
   const Vec3<T>& I = p.inertia[q];
   const bool sphere = I[0] == I[1] && I[1] == I[2];
-  const T angle = (sphere && !nw.orientations) ? T(0) : w.norm() * dt;
-  if (angle > T(0)) {
-    Eigen::Quaternion<T> next = detail::turn(w, angle, dt) * p.orientation[q];
-    next.coeffs() *= T(1) / next.norm(); // one division, not four
-    p.orientation[q] = next;
-  }
+  if (!(sphere && !nw.orientations) && w.squaredNorm() > T(0))
+    p.orientation[q] = detail::renormalized(Eigen::Quaternion<T>(detail::turn(w, dt) * p.orientation[q]));
 }
 
 /// integrate() for every particle (parallel over particles).
