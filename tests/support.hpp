@@ -109,4 +109,23 @@ inline Table read_csv(const std::string& file) {
   return t;
 }
 
+/// A uniform draw in (0, 1) from the engine's 53 high bits: the same numbers on every standard
+/// library (std's distributions are not specified bit for bit).
+inline double unit_uniform(std::mt19937_64& rng) { return (double(rng() >> 11) + 0.5) * 0x1p-53; }
+
+/// A standard normal draw by Box-Muller (one of the pair; portable like unit_uniform).
+inline double standard_normal(std::mt19937_64& rng) {
+  const double u = unit_uniform(rng), v = unit_uniform(rng);
+  return std::sqrt(-2 * std::log(u)) * std::cos(2 * 3.141592653589793 * v);
+}
+
+/// N samples of the stationary AR(1) series x_k = phi x_{k-1} + e_k, e_k standard normal
+/// (x_0 drawn from the stationary law, variance 1/(1 - phi^2)).
+inline std::vector<double> ar1_series(std::mt19937_64& rng, double phi, std::size_t n) {
+  std::vector<double> x(n);
+  x[0] = standard_normal(rng) / std::sqrt(1 - phi * phi);
+  for (std::size_t k = 1; k < n; ++k) x[k] = phi * x[k - 1] + standard_normal(rng);
+  return x;
+}
+
 } // namespace icefrac::test
