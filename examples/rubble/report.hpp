@@ -1,13 +1,17 @@
 #pragma once
 // icefrac-rubble's run folder after the run: summary.json (icefrac against the measured event
-// and the paper's simulation), the pictures (P_t over time, the panel line loads against the
-// measured ones, with their table panels.csv) and the comparison table it prints.
+// and the paper's simulation), the pictures (P_t over time with the steady window, the panel
+// line loads against the measured ones, with their table panels.csv) and the comparison table
+// it prints. Absolute levels are compared with Tables 2-3 and 10-11 as printed; the panels'
+// shares, CoV and max/mean beside them, because Tables 2-3 and 10-11 cannot describe one
+// record (docs/validation.md, "The rubble").
 #include "run.hpp"
 
 #include <scene/output.hpp>
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +19,79 @@
 #include <string>
 
 namespace icefrac::rubble {
+
+/// A number, or null where it is not finite (an unbounded interval's end, an undefined CoV):
+/// JSON has neither infinity nor NaN.
+inline nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+inline nlohmann::json to_json(const Interval& i) { return {number_or_null(i.lower), number_or_null(i.upper)}; }
+
+inline nlohmann::json to_json(const LoadShare& s) {
+  return {{"share", number_or_null(s.share)}, {"cov", number_or_null(s.cov)}, {"max_over_mean", number_or_null(s.max_over_mean)}};
+}
+
+/// The measured panels' shares, CoV and max/mean: Table 2 (event 1) or 3 (event 2).
+inline Shares measured_shares(int event_number) {
+  const PanelLineLoads& mp = measured_panels[std::size_t(event_number - 1)];
+  return panel_shares(mp.mean, mp.std, mp.max);
+}
+
+/// summary.json's "window": the steady window after embedment and P_t over it, or why there is none.
+inline nlohmann::json window_json(const Config& c, const Outcome& o) {
+  const Event& ev = event(c.event);
+  const WindowFigures& w = o.window;
+  char bound[200];
+  std::snprintf(bound, sizeof bound, "embedment: the structure has entered the rubble by D/2 = %g m at V = %g m/s, (D/2)/V",
+                lighthouse_diameter / 2, ev.drift_speed);
+  nlohmann::json j{{"reached", w.window.reached}, {"lower_bound_s", w.embedment}, {"lower_bound", bound},
+                   {"min_window_s", min_window}};
+  if (!w.window.reached) {
+    const double end = o.time.empty() ? 0.0 : o.time.back();
+    char why[200];
+    std::snprintf(why, sizeof why, "the record ends at %g s, before the lower bound %g s plus the shortest window judged, %g s",
+                  end, w.embedment, min_window);
+    j["record_end_s"] = end;
+    j["why"] = why;
+    return j;
+  }
+  const RecordStatistics& f = w.force;
+  j["start_s"] = w.window.start;
+  j["end_s"] = w.window.end;
+  j["samples"] = w.window.count;
+  j["detection"] = "from the first sample at or after the lower bound to the record's end, its start moved on by "
+                   "tenths of the span after the bound while the means of its halves differ by more than their 95 % "
+                   "interval (both halves with the later half's std and autocorrelation time)";
+  j["steps_moved"] = w.window.steps;
+  j["steady"] = w.window.steady;
+  j["halves_mean_difference_mn"] = w.window.halves_difference;
+  j["halves_tolerance_mn"] = w.window.halves_tolerance;
+  j["mean_force_mn"] = f.mean;
+  j["mean_ci95_mn"] = to_json(f.mean_ci);
+  j["std_force_mn"] = f.stdev;
+  j["std_ci95_mn"] = to_json(f.stdev_ci);
+  j["std"] = "sample standard deviation (N - 1); intervals from N_eff (null: unbounded)";
+  j["tau_s"] = f.tau;
+  j["tau_window_found"] = f.autocorrelation.window_found;
+  j["effective_samples"] = f.effective_samples;
+  j["peak_force_mn"] = f.peak;
+  j["peak_time_s"] = o.time[w.window.first + f.peak_index];
+  nlohmann::json x{{"duration_s", ev.duration}, {"block_s", double(w.block) / o.rate}};
+  if (w.extreme) {
+    x["force_mn"] = w.extreme->expected_maximum;
+    x["blocks"] = w.extreme->blocks;
+    x["gumbel_location_mn"] = w.extreme->block_law.location;
+    x["gumbel_scale_mn"] = w.extreme->block_law.scale;
+    x["fit"] = "Gumbel by probability-weighted moments of the block maxima, carried to the duration: "
+               "mu + beta (ln(duration / block) + gamma)";
+  } else {
+    char why[160];
+    std::snprintf(why, sizeof why, "fewer than %zu blocks of %g autocorrelation times in the window", min_blocks, block_taus);
+    x["force_mn"] = nullptr;
+    x["why"] = why;
+  }
+  j["expected_max"] = x;
+  return j;
+}
 
 /// summary.json in c.out.
 template <class T> void write_summary(const Config& c, const Outcome& o) {
@@ -50,6 +127,7 @@ template <class T> void write_summary(const Config& c, const Outcome& o) {
   j["requested"] = {{"simulated_time_s", c.duration}, {"steps", o.total_steps}};
   j["reached"] = {{"simulated_time_s", o.simulated}, {"steps", o.steps}};
   j["vtk_files"] = o.vtk_files;
+  j["sampling_rate_hz"] = o.rate;
   j["peak_force_mn"] = o.total.peak;
   j["mean_force_mn"] = o.total.mean;
   j["std_force_mn"] = o.total.stdev;
@@ -57,22 +135,51 @@ template <class T> void write_summary(const Config& c, const Outcome& o) {
                       {"peak_force_mn", o.second_half.peak},
                       {"mean_force_mn", o.second_half.mean},
                       {"std_force_mn", o.second_half.stdev}};
+  j["whole"] = {{"from_s", o.time.empty() ? 0.0 : o.time.front()},
+                {"to_s", o.time.empty() ? 0.0 : o.time.back()},
+                {"peak_force_mn", o.total.peak},
+                {"peak_time_s", o.total.peak_time},
+                {"mean_force_mn", o.total.mean},
+                {"std_force_mn", o.total.stdev},
+                {"std", "population standard deviation (N), as the paper's CEM figures are over its whole record"}};
+  j["window"] = window_json(c, o);
   j["measured"] = {{"peak_force_mn", meas.peak_mn}, {"mean_force_mn", meas.mean_mn}, {"std_force_mn", meas.std_mn},
-                   {"source", c.event == 1 ? "seed 001 Table 10" : "seed 001 Table 11"}};
+                   {"source", c.event == 1 ? "seed 001 Table 10" : "seed 001 Table 11"},
+                   {"duration_s", ev.duration},
+                   {"sampling_rate_hz", ev.measured_rate}};
   j["paper_simulation"] = {{"peak_force_mn", sim->paper_peak_mn}, {"mean_force_mn", sim->paper_mean_mn},
-                           {"std_force_mn", sim->paper_std_mn}};
+                           {"std_force_mn", sim->paper_std_mn}, {"sampling_rate_hz", paper_sampling_rate}};
+  // share = the panel's mean over the sum of panels 1-9's, CoV = std/mean, max/mean; null where
+  // undefined (a panel without load, or a record with none)
+  const Shares measured = measured_shares(c.event);
+  const auto share_json = [](const Shares& s, std::size_t i) { return s ? to_json((*s)[i]) : nlohmann::json(nullptr); };
   nlohmann::json panels = nlohmann::json::array();
   for (int i = 0; i < panel_count; ++i) {
-    const Stats& s = o.line_load[std::size_t(i)];
-    panels.push_back({{"panel", i + 1},
-                      {"mean_kn_per_m", s.mean},
-                      {"max_kn_per_m", s.peak},
-                      {"std_kn_per_m", s.stdev},
-                      {"measured_mean_kn_per_m", mp.mean[std::size_t(i)]},
-                      {"measured_max_kn_per_m", mp.max[std::size_t(i)]},
-                      {"measured_std_kn_per_m", mp.std[std::size_t(i)]}});
+    const auto k = std::size_t(i);
+    const Stats& s = o.line_load[k];
+    nlohmann::json p{{"panel", i + 1},
+                     {"mean_kn_per_m", s.mean},
+                     {"max_kn_per_m", s.peak},
+                     {"std_kn_per_m", s.stdev},
+                     {"measured_mean_kn_per_m", mp.mean[k]},
+                     {"measured_max_kn_per_m", mp.max[k]},
+                     {"measured_std_kn_per_m", mp.std[k]},
+                     {"whole", share_json(o.shares, k)},
+                     {"measured", share_json(measured, k)}};
+    if (o.window.window.reached) {
+      const Stats& ws = o.window.line_load[k];
+      p["window"] = share_json(o.window.shares, k);
+      if (!p["window"].is_null()) {
+        p["window"]["mean_kn_per_m"] = ws.mean;
+        p["window"]["max_kn_per_m"] = ws.peak;
+        p["window"]["std_kn_per_m"] = ws.stdev;
+      }
+    }
+    panels.push_back(p);
   }
   j["panels"] = panels;
+  j["panel_shares_source"] = std::string("measured: seed 001 Table ") + (c.event == 1 ? "2" : "3") +
+                             "; share = mean / sum of panels 1-9's means, cov = std / mean, max_over_mean = max / mean";
   j["material"] = {{"E_r_pa", double(mat.modulus)},
                    {"T_x_pa", double(mat.tensile)},
                    {"tau_pa", double(mat.shear)},
@@ -93,12 +200,26 @@ template <class T> void write_summary(const Config& c, const Outcome& o) {
   scene::write_file_atomic(dir / "summary.json", j.dump(2) + '\n');
 }
 
-/// total_force.png / .svg (P_t over time), panels.csv and panels.png / .svg (line loads).
+/// total_force.png / .svg (P_t over time; the steady window as a box at its mean, from
+/// window.csv), panels.csv and panels.png / .svg (line loads).
 inline void write_pictures(const Config& c, const Outcome& o) {
   const std::filesystem::path dir(c.out);
   const PanelLineLoads& mp = measured_panels[std::size_t(c.event - 1)];
-  scene::plot_csv(dir / "history.csv", 1, panel_count + 4, dir / "total_force",
-                  "P_t, event " + std::to_string(c.event) + ", sim " + c.sim, "time [s]", "P_t [MN]", 1, 1e-6);
+  std::vector<scene::Series> force{{dir / "history.csv", 1, panel_count + 4, "P_t", 1, 1e-6}};
+  const std::filesystem::path window_csv = dir / "window.csv";
+  if (o.window.window.reached) {
+    const SteadyWindow& w = o.window.window;
+    const double mean = o.window.force.mean;
+    scene::OutputFile file(window_csv);
+    file.stream() << "time_s,force_mn\n" << w.start << ",0\n" << w.start << ',' << mean << '\n' << w.end << ',' << mean
+                  << '\n' << w.end << ",0\n";
+    file.close();
+    force.push_back({window_csv, 1, 2, w.steady ? "steady window, its mean" : "window (not steady), its mean", 1, 1, false, true});
+  } else {
+    std::filesystem::remove(window_csv); // an earlier run's window is not this one's
+  }
+  scene::plot_csv(force, dir / "total_force", "P_t, event " + std::to_string(c.event) + ", sim " + c.sim, "time [s]",
+                  "P_t [MN]");
   {
     scene::OutputFile file(dir / "panels.csv");
     std::ostream& pc = file.stream();
@@ -136,6 +257,53 @@ inline std::string record_caveat(const Config& c, const Outcome& o) {
   return line;
 }
 
+/// The lines under the table on the steady window: one saying it was not reached, or P_t over it
+/// with its intervals and the expected maximum over the measured duration, and the panels' shares.
+inline std::string window_lines(const Config& c, const Outcome& o) {
+  const Event& ev = event(c.event);
+  const WindowFigures& w = o.window;
+  char line[600];
+  if (!w.window.reached) {
+    std::snprintf(line, sizeof line,
+                  "window: not reached: the record ends at %.3g s, before embedment at (D/2)/V = %g s plus a %g s window; "
+                  "the figures above are over the whole record.\n",
+                  o.time.empty() ? 0.0 : o.time.back(), w.embedment, min_window);
+    return line;
+  }
+  const RecordStatistics& f = w.force;
+  std::string s;
+  char steady[120];
+  if (w.window.steady) std::snprintf(steady, sizeof steady, "steady");
+  else
+    std::snprintf(steady, sizeof steady, "NOT steady: its halves' means differ by %.3f > %.3f MN", w.window.halves_difference,
+                  w.window.halves_tolerance);
+  std::snprintf(line, sizeof line,
+                "window %.1f-%.1f s after embedment (%s): mean %.3f MN [%.3f, %.3f], std %.3f MN [%.3f, %.3f] (95 %%), "
+                "tau %.2f s, N_eff %.0f\n",
+                w.window.start, w.window.end, steady, f.mean, f.mean_ci.lower, f.mean_ci.upper, f.stdev, f.stdev_ci.lower,
+                f.stdev_ci.upper, f.tau, f.effective_samples);
+  s += line;
+  if (w.extreme)
+    std::snprintf(line, sizeof line,
+                  "window peak %.3f MN; expected max over %g s %.3f MN (Gumbel of %.2f s block maxima) against the measured %.2f\n",
+                  f.peak, ev.duration, w.extreme->expected_maximum, w.extreme->block_duration,
+                  measured_force[std::size_t(c.event - 1)].peak_mn);
+  else
+    std::snprintf(line, sizeof line, "window peak %.3f MN; no expected max over %g s: fewer than %zu blocks of %g tau\n",
+                  f.peak, ev.duration, min_blocks, block_taus);
+  s += line;
+  const Shares measured = measured_shares(c.event);
+  if (w.shares && measured) {
+    s += "panel shares over the window (measured, Table " + std::string(c.event == 1 ? "2" : "3") + "):";
+    for (std::size_t i = 0; i < std::size_t(panel_count); ++i) {
+      std::snprintf(line, sizeof line, " %zu: %.2f (%.2f)", i + 1, (*w.shares)[i].share, (*measured)[i].share);
+      s += line;
+    }
+    s += '\n';
+  }
+  return s;
+}
+
 /// The comparison table: P_t statistics measured, the paper's simulation, icefrac.
 inline std::string comparison_table(const Config& c, const Outcome& o) {
   const auto sim = find_simulation(c.sim);
@@ -152,7 +320,7 @@ inline std::string comparison_table(const Config& c, const Outcome& o) {
   row("peak", m.peak_mn, sim->paper_peak_mn, o.total.peak);
   row("mean", m.mean_mn, sim->paper_mean_mn, o.total.mean);
   row("std", m.std_mn, sim->paper_std_mn, o.total.stdev);
-  s << record_caveat(c, o);
+  s << record_caveat(c, o) << window_lines(c, o);
   return s.str();
 }
 

@@ -21,11 +21,13 @@ struct Event {
   double drift_direction_deg; ///< theta [deg] from North (the ice comes from there)
   double element_z;           ///< bulk element size in z [m] (section 4: 190 mm and 125 mm)
   double mass_damping_ratio;  ///< zeta [-] of eq 22 (section 4.3: 0.75 % and 0.5 %)
+  double duration;            ///< [s] the measured record Tables 2-3 and 10-11 are over (Table 1)
+  double measured_rate;       ///< [Hz] the measuring system's sampling rate (section 5: 50 Hz and 30 Hz)
 };
 
 inline constexpr std::array<Event, 2> events{{
-    {1, "0603_0600", 0.760, 0.25, 45.0, 0.190, 0.0075}, // Table 1 row 1
-    {2, "2103_0900", 0.500, 0.15, 45.0, 0.125, 0.005},  // Table 1 row 2
+    {1, "0603_0600", 0.760, 0.25, 45.0, 0.190, 0.0075, 120, 50}, // Table 1 row 1; section 5
+    {2, "2103_0900", 0.500, 0.15, 45.0, 0.125, 0.005, 120, 30},  // Table 1 row 2; section 5
 }};
 
 /// One simulation of the parametric studies: seed 001 Table 7 (1-1 .. 1-6, event 1) and
@@ -107,7 +109,7 @@ inline constexpr double paper_lambda1_event2 = 0.001;
 inline constexpr double paper_tslc_area = 0.2683;
 inline constexpr double paper_block_size = 0.200; ///< bulk element size in x and y [m], section 4
 inline constexpr double paper_simulated_time = 60; ///< [s], section 5
-inline constexpr double sampling_rate = 50;        ///< [Hz], section 5
+inline constexpr double paper_sampling_rate = 50;  ///< [Hz] of the paper's simulations, both events (section 5)
 
 inline const Event& event(int number) { return events.at(std::size_t(number - 1)); }
 
