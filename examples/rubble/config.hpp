@@ -1,5 +1,5 @@
 #pragma once
-// icefrac-rubble's options: what the command line sets, the two presets that fill what it
+// icefrac-rubble's options: what the command line sets, the three presets that fill what it
 // leaves unset, and the check of the --event / --sim pair.
 #include "scene_data.hpp"
 
@@ -47,7 +47,7 @@ struct Config {
 /// weakest faces, which is what moves the first crack of the intact sheet.
 inline constexpr double ensemble_scatter = 0.1;
 
-/// Fills the preset's values into every option the user left unset. Both presets use the
+/// Fills the preset's values into every option the user left unset. Every preset uses the
 /// paper's fine blocks (200 mm in plan, n_z = h / element_z layers: section 4) where the
 /// structure meets the field, because the field fails at the peak load only when the blocks
 /// resolve the crack pattern (README, the trade); they differ in the size of the fine zone, the
@@ -62,6 +62,12 @@ inline void apply_preset(Config& c) {
     if (c.mass_scaling < 0) c.mass_scaling = 1;
     if (c.fine_half_width < 0) c.fine_half_width = 1.5 * lighthouse_diameter;
     if (c.fine_depth < 0) c.fine_depth = ev.drift_speed * c.duration + 2 * lighthouse_diameter;
+  } else if (c.preset == "window") { // the paper's 60 s over the default's fine zone stretched along the whole path
+    if (c.coarsening < 0) c.coarsening = 8;
+    if (c.duration < 0) c.duration = paper_simulated_time;
+    if (c.mass_scaling < 0) c.mass_scaling = 4;
+    if (c.fine_half_width < 0) c.fine_half_width = lighthouse_diameter / 2 + 1.5;
+    if (c.fine_depth < 0) c.fine_depth = ev.drift_speed * c.duration + 2;
   } else { // default: a fine zone 1.5 m wider than the structure on each side and 2 m deeper
     // than the penetration, coarse blocks of 1.6 m, 4 s, mass scaling 4
     if (c.coarsening < 0) c.coarsening = 8;
@@ -84,10 +90,11 @@ inline void add_options(CLI::App& app, Config& c) {
       ->check(scene::non_empty)->default_str("1-1 (2-1 with --event 2)");
   app.add_option("--preset", c.preset,
                  "default (200 mm blocks in a fine zone 1.5 m wider than the structure on each side, 4 s, mass "
-                 "scaling 4) or paper (200 mm blocks in a 22.5 m wide fine zone, 60 s, no mass scaling)")
-      ->check(CLI::IsMember({"default", "paper"}))->capture_default_str();
+                 "scaling 4), window (the same fine zone along the structure's whole 60 s path, 60 s, mass scaling 4) "
+                 "or paper (200 mm blocks in a 22.5 m wide fine zone, 60 s, no mass scaling)")
+      ->check(CLI::IsMember({"default", "window", "paper"}))->capture_default_str();
   app.add_option("--duration", c.duration, "simulated time [s] (at most 3600: 50 Hz history rows stay below 200000)")
-      ->check(in_range(1e-3, 3600))->default_str("4 (60 with --preset paper)");
+      ->check(in_range(1e-3, 3600))->default_str("4 (60 with --preset window or paper)");
   app.add_option("--block", c.block, "plan size of the fine blocks [m]")->check(in_range(0.01, 50))->default_str("0.2");
   app.add_option("--layers", c.layers, "fine blocks over the thickness [-]")->check(CLI::Range(1, 64))->default_str("thickness / element z: 4");
   app.add_option("--coarsening", c.coarsening, "coarse blocks are this many fine blocks wide [-]")->check(CLI::Range(1, 16))->default_str("8 (4 with --preset paper)");
