@@ -178,25 +178,23 @@ template <class T> std::pair<Vec3<T>, Vec3<T>> Rubble<T>::hydro(std::size_t q) c
 }
 
 template <class T> std::pair<Vec3<T>, Vec3<T>> Rubble<T>::hydro(std::size_t q, const Mat3<T>& R) const noexcept {
+  using V = Eigen::Array<T, 8, 1>; // the 8 corners at once
+  // corner c's arm is +-ax +-ay +-az with ax = h_x R e_x etc., + where bit 0, 1, 2 of c is set
+  static const V sx = (V() << -1, 1, -1, 1, -1, 1, -1, 1).finished();
+  static const V sy = (V() << -1, -1, 1, 1, -1, -1, 1, 1).finished();
+  static const V sz = (V() << -1, -1, -1, -1, 1, 1, 1, 1).finished();
   const Block<T>& b = field_.blocks[q];
-  const PreparedColumn<T>& column = columns_[q];
-  // corner c's arm is +-ax +-ay +-az with ax = h_x R e_x etc.
   const Vec3<T> ax = b.half[0] * R.col(0), ay = b.half[1] * R.col(1), az = b.half[2] * R.col(2);
-  const T half = b.half[2];
+  const V arm_x = (sx * ax[0] + sy * ay[0]) + sz * az[0];
+  const V arm_y = (sx * ax[1] + sy * ay[1]) + sz * az[1];
+  const V arm_z = (sx * ax[2] + sy * ay[2]) + sz * az[2];
   const Vec3<T>& v = p_.velocity[q];
   const Vec3<T>& w = p_.angular_velocity[q];
-  const T z = p_.position[q][2];
-  T Fz = T(0), Mx = T(0), My = T(0);
-  for (int c = 0; c < 8; ++c) {
-    const Vec3<T> arm = ((c & 1) ? ax : Vec3<T>(-ax)) + ((c & 2) ? ay : Vec3<T>(-ay)) + ((c & 4) ? az : Vec3<T>(-az));
-    const T vz = v[2] + (w[0] * arm[1] - w[1] * arm[0]); // (v + w x arm)_z
-    const T z_node = z + arm[2];
-    const T f = column.total((c & 4) ? z_node - half : z_node, vz); // top nodes: the half below
-    Fz += f;
-    Mx += arm[1] * f; // arm x (0, 0, f)
-    My -= arm[0] * f;
-  }
-  return {Vec3<T>(T(0), T(0), Fz), Vec3<T>(Mx, My, T(0))};
+  const V vz = v[2] + (w[0] * arm_y - w[1] * arm_x); // (v + w x arm)_z
+  const V z_node = p_.position[q][2] + arm_z;
+  const V f = columns_[q].total(V((sz > T(0)).select(z_node - b.half[2], z_node)), vz); // top nodes: the half below
+  // arm x (0, 0, f) summed over the corners
+  return {Vec3<T>(T(0), T(0), f.sum()), Vec3<T>((arm_y * f).sum(), -(arm_x * f).sum(), T(0))};
 }
 
 /// Buoyancy, drag and gravity, and the mass damping of seed 001 eq 22 on the physical mass and

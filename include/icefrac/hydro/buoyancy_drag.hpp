@@ -14,6 +14,7 @@
 // (its bottom face is wetted), with C_D = 1.05, the drag coefficient of a cube (seed 001).
 #include "icefrac/core/range.hpp"
 #include "icefrac/core/status.hpp"
+#include "icefrac/core/tensor.hpp"
 
 #include <cmath>
 
@@ -43,6 +44,15 @@ template <class T> struct PreparedColumn {
     const T f = (waterline - z_bottom) / height;
     const T submerged = f < T(0) ? T(0) : (f > T(1) ? T(1) : f);
     return (buoyancy * submerged + (submerged > T(0) ? drag * std::abs(vz) * vz : T(0))) + gravity;
+  }
+  /// total() for the columns in the coefficients of an Eigen array (a body's 8 corners at once,
+  /// in SIMD where the machine has it), with the same operations.
+  template <int W>
+  Eigen::Array<T, W, 1> total(const Eigen::Array<T, W, 1>& z_bottom, const Eigen::Array<T, W, 1>& vz) const noexcept {
+    using V = Eigen::Array<T, W, 1>;
+    const V f = (waterline - z_bottom) / height;
+    const V submerged = (f < T(0)).select(V::Zero(), (f > T(1)).select(V::Ones(), f));
+    return (buoyancy * submerged + (submerged > T(0)).select(drag * vz.abs() * vz, V::Zero())) + gravity;
   }
 };
 
