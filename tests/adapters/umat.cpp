@@ -290,7 +290,7 @@ TEST_CASE("umat: a failed update asks for a smaller increment and leaves STRESS 
   CHECK(h.pnewdt == 0.1);
 }
 
-TEST_CASE("umat: PROPS build the documented material; bad PROPS and sizes name themselves", "[umat]") {
+TEST_CASE("umat: PROPS build the documented material, bad PROPS and sizes name themselves", "[umat]") {
   Host a = loaded(Host{}, {-4e-4, 1e-4, 0.5e-4, 2e-4, -1e-4, 0.5e-4}), b = a;
   a.call_props<Ice>();
   const Ice::material_type by_hand{IsotropicElastic<double>::from_young_poisson(E, nu),

@@ -173,7 +173,7 @@ TEMPLATE_TEST_CASE("a rigid rotation of the pair keeps the tangential loads in t
   CHECK((s.force(n) - (s.normal_force * n + s.shear_force)).norm() == 0);
 }
 
-TEMPLATE_TEST_CASE("beam: NaN or Inf input keeps the state; bad parameters are named", "[bond][beam]", float, double) {
+TEMPLATE_TEST_CASE("beam: NaN or Inf input keeps the state, bad parameters are named", "[bond][beam]", float, double) {
   using T = TestType;
   const auto b = beam<T>();
   BeamState<T> s;

@@ -98,7 +98,7 @@ TEMPLATE_TEST_CASE("damage functions: value, derivative by finite differences, i
   CHECK(LinearDamage::inverse(T(0.3), e0, ef) == cpm_linear_damage_inverse(T(0.3), e0, ef));
 }
 
-TEMPLATE_TEST_CASE("omega stays in [0, 1] and never decreases; kappa never decreases", "[bond][cpm]", float, double) {
+TEMPLATE_TEST_CASE("omega stays in [0, 1] and never decreases, kappa never decreases", "[bond][cpm]", float, double) {
   using T = TestType;
   for (T xi : {T(0), T(2)}) {
     const auto law = CpmBond<T>::make(ice<T>(xi));
@@ -119,7 +119,7 @@ TEMPLATE_TEST_CASE("omega stays in [0, 1] and never decreases; kappa never decre
   }
 }
 
-TEMPLATE_TEST_CASE("unloading is secant to the origin; compression is undamaged", "[bond][cpm]", float, double) {
+TEMPLATE_TEST_CASE("unloading is secant to the origin, compression is undamaged", "[bond][cpm]", float, double) {
   using T = TestType;
   const auto law = CpmBond<T>::make(ice<T>());
   const T E = law.young();
@@ -153,7 +153,7 @@ TEMPLATE_TEST_CASE("unloading is secant to the origin; compression is undamaged"
   }
 }
 
-TEMPLATE_TEST_CASE("the shear stress never leaves the yield circle; inside it is elastic", "[bond][cpm]", float, double) {
+TEMPLATE_TEST_CASE("the shear stress never leaves the yield circle, inside it is elastic", "[bond][cpm]", float, double) {
   using T = TestType;
   for (T xi : {T(0), T(2)}) {
     const auto law = CpmBond<T>::make(ice<T>(xi));

@@ -105,7 +105,7 @@ TEMPLATE_TEST_CASE("random load paths: bounded force, non-negative dissipation, 
   random_paths<TestType, 3>(62);
 }
 
-TEMPLATE_TEST_CASE("unloading releases the spring; v = 0 keeps it", "[coulomb]", float, double) {
+TEMPLATE_TEST_CASE("unloading releases the spring, v = 0 keeps it", "[coulomb]", float, double) {
   using T = TestType;
   const auto c = ice_ice<T>();
   const T kn = T(2e6), kt = T(1e6);

@@ -47,7 +47,7 @@ TEMPLATE_TEST_CASE("Hertz sphere contact by hand and against the closed form", "
   }
 }
 
-TEMPLATE_TEST_CASE("pair geometry: effective radius, modulus, mass; the wall as a limit", "[hertz]", float, double) {
+TEMPLATE_TEST_CASE("pair geometry: effective radius, modulus, mass - the wall as a limit", "[hertz]", float, double) {
   using T = TestType;
   const T inf = std::numeric_limits<T>::infinity();
   CHECK(effective_radius(T(1), T(1)) == Approx(T(0.5)).epsilon(4 * eps<T>));

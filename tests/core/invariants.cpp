@@ -42,7 +42,7 @@ TEMPLATE_TEST_CASE("invariants of the named states (tests/data/mc)", "[invariant
   }
 }
 
-TEMPLATE_TEST_CASE("J2 and J3 match their definitions; the Lode formula gives the principal values", "[invariants]",
+TEMPLATE_TEST_CASE("J2 and J3 match their definitions, the Lode formula gives the principal values", "[invariants]",
                    float, double) {
   using T = TestType;
   std::mt19937_64 rng(11);

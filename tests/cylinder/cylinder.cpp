@@ -106,7 +106,7 @@ TEST_CASE("tensile strength is below compressive strength", "[cylinder]") {
   CHECK(t.broken_bonds > 0); // the tension test did reach failure
 }
 
-TEST_CASE("same seed, same result; another seed, another specimen", "[cylinder]") {
+TEST_CASE("same seed, same result - another seed, another specimen", "[cylinder]") {
   Options o = tiny(Mode::hyperboloid_tension);
   o.max_strain = 0.3 * o.eps0;
   const Result a = run(o), b = run(o);

@@ -53,7 +53,7 @@ TEMPLATE_TEST_CASE("uniaxial stress, hydrostatic pressure and pure shear", "[ela
   CHECK(ice.stress_rate(gamma)[5] / sqrt2<T> == Approx(ice.shear() * 1e-3).epsilon(16 * eps<T>));
 }
 
-TEMPLATE_TEST_CASE("stiffness times compliance is the identity; both are symmetric positive definite", "[elastic]", float,
+TEMPLATE_TEST_CASE("stiffness times compliance is the identity, both are symmetric positive definite", "[elastic]", float,
                    double) {
   using T = TestType;
   for (T nu : {T(-0.99), T(-0.2), T(0), T(0.33), T(0.4999)}) {

@@ -114,7 +114,7 @@ TEST_CASE("floe: impact with fragmentation keeps mass, momentum balance and ener
   CHECK(f.material_failures() == 0);
 }
 
-TEST_CASE("floe: same seed, same result; threads do not change it", "[floe]") {
+TEST_CASE("floe: same seed, same result - threads do not change it", "[floe]") {
   Params<T> p = small_floe();
   p.duration = 0.012;
   Floe<T> a(p), b(p);

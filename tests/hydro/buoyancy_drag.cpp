@@ -97,7 +97,7 @@ TEMPLATE_TEST_CASE("the 8 nodes of a hexahedron carry the buoyancy of the whole 
   }
 }
 
-TEMPLATE_TEST_CASE("a released block floats at its draft; drag damps the bobbing", "[hydro]", float, double) {
+TEMPLATE_TEST_CASE("a released block floats at its draft, drag damps the bobbing", "[hydro]", float, double) {
   using T = TestType;
   const BuoyancyDrag<T> water{T(rho_w), T(rho_r)};
   const T h = T(Lz), V = T(Lx * Ly * Lz), A = T(Lx * Ly), m = T(rho_r) * V;

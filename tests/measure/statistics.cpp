@@ -32,7 +32,7 @@ TEMPLATE_TEST_CASE("window statistics of a sine: peak, mean, std by hand", "[mea
   CHECK(std::fmod(double(s.peak_time) - 0.5, 2.0) == Approx(0).margin(2e-3)); // a crest: t = 0.5 + 2k s
 }
 
-TEMPLATE_TEST_CASE("window statistics: a window holds exactly its samples; a huge offset does not swamp the variance",
+TEMPLATE_TEST_CASE("window statistics: a window holds exactly its samples, a huge offset does not swamp the variance",
                    "[measure][statistics]", float, double) {
   using T = TestType;
   const std::vector<T> t{T(0), T(1), T(2), T(3), T(4)}, x{T(5), T(1), T(3), T(9), T(2)};

@@ -246,7 +246,7 @@ TEST_CASE("without the structure the field drifts at the drift speed and no pane
   CHECK(p5 > T(1e3));
 }
 
-TEST_CASE("same seed, same result; 1 and 2 threads alike", "[rubble][determinism]") {
+TEST_CASE("same seed, same result - 1 and 2 threads alike", "[rubble][determinism]") {
   using T = double; // see the drift test
   const auto run = [](int threads, unsigned long long seed) {
     scene::set_threads(threads);
