@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -30,6 +31,16 @@ template <class T> Sym6<T> random_sym6(std::mt19937_64& rng, T magnitude) {
   for (int k = 0; k < 6; ++k) m[k] = T(u(rng) * magnitude);
   return m;
 }
+
+/// Uniform numbers from a fixed-seed std::mt19937_64 and the top 53 bits of each draw: the same
+/// sequence on every platform (the std distributions' algorithms are unspecified, so their
+/// numbers differ between standard libraries).
+struct Uniform {
+  std::mt19937_64 rng;
+  explicit Uniform(std::uint64_t seed) : rng(seed) {}
+  double operator()() { return double(rng() >> 11) * 0x1p-53; }                   ///< [0, 1)
+  double operator()(double lo, double hi) { return lo + (hi - lo) * (*this)(); } ///< [lo, hi)
+};
 
 /// A diagonal Mandel tensor diag(a, b, c): principal stresses or strains along the axes.
 template <class T> Sym6<T> diag(T a, T b, T c) {
