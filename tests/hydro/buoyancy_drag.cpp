@@ -4,6 +4,8 @@
 #include <icefrac/core/angle.hpp>
 #include <icefrac/hydro/buoyancy_drag.hpp>
 
+#include <array>
+#include <limits>
 #include <string>
 
 using namespace icefrac;
@@ -179,4 +181,55 @@ TEMPLATE_TEST_CASE("buoyancy: overflowing forces are refused, absurd parameters 
   test::require_parameter_error([] { BuoyancyDrag<T>(T(rho_w), T(1e-30)); }, "rho_element");
   test::require_parameter_error([] { BuoyancyDrag<T>(T(rho_w), T(rho_r), T(1e6)); }, "C_D");
   test::require_parameter_error([] { BuoyancyDrag<T>(T(rho_w), T(rho_r), T(1), T(1e20)); }, "g");
+}
+
+TEMPLATE_TEST_CASE("prepare(h, V, A).total(z, vz) is column(z, h, V, A, vz).total bit for bit", "[hydro][prepared]", float,
+                   double) {
+  using T = TestType;
+  // the prepared constants are column()'s partial products (rho_w g V, -1/2 rho_w C_D A,
+  // -rho_r g V) in column()'s order, and total() finishes each product and the sum as column()
+  // does: the same roundings, so the same bits (exact ==). A waterline off zero makes the depth a
+  // rounded difference too.
+  const BuoyancyDrag<T> water{T(rho_w), T(rho_r), T(1.05), T(9.81), T(0.37)};
+  test::Uniform uniform(42);
+  const auto u = [&](double lo, double hi) { return T(uniform(lo, hi)); };
+  int dry = 0, partly = 0, under = 0;
+  for (const auto& [h, V, A] : {std::array<T, 3>{T(Lz / 2), T(Lx * Ly * Lz / 8), T(Lx * Ly / 8)},
+                                std::array<T, 3>{T(2.5), T(3.1), T(1.7)}, std::array<T, 3>{T(0.1), T(0), T(0)}}) {
+    const PreparedColumn<T> c = water.prepare(h, V, A);
+    for (int i = 0; i < 400; ++i) {
+      // the bottom from 1.5 heights below the waterline (under) to half a height above it (dry)
+      const T z = water.waterline() + u(-1.5, 0.5) * h;
+      const T vz = i % 5 == 0 ? T(0) : (i % 5 == 1 ? -T(0) : u(-3, 3));
+      const HydroForce<T> ref = water.column(z, h, V, A, vz);
+      REQUIRE(ref.status == Status::ok);
+      INFO("h " << h << " V " << V << " A " << A << " z_bottom " << z << " vz " << vz);
+      REQUIRE(c.total(z, vz) == ref.total);
+      dry += ref.submerged == T(0);
+      partly += ref.submerged > T(0) && ref.submerged < T(1);
+      under += ref.submerged == T(1);
+    }
+    // the three regimes' edges: the bottom at the waterline, the top at it
+    for (const T z : {water.waterline(), water.waterline() - h})
+      for (const T vz : {T(-1), T(0), T(1)}) REQUIRE(c.total(z, vz) == water.column(z, h, V, A, vz).total);
+  }
+  CHECK(dry > 100);
+  CHECK(partly > 100);
+  CHECK(under > 100);
+}
+
+TEMPLATE_TEST_CASE("prepare refuses a non-positive or non-finite height, a negative or non-finite volume or footprint",
+                   "[hydro][prepared][errors]", float, double) {
+  using T = TestType;
+  const BuoyancyDrag<T> water{T(rho_w), T(rho_r)};
+  const T nan = std::numeric_limits<T>::quiet_NaN(), inf = std::numeric_limits<T>::infinity();
+  for (const T bad : {T(0), -T(0), T(-0.1), nan, inf, -inf})
+    test::require_parameter_error([&] { water.prepare(bad, T(1), T(1)); }, "height");
+  for (const T bad : {T(-1e-3), -std::numeric_limits<T>::denorm_min(), nan, inf}) {
+    test::require_parameter_error([&] { water.prepare(T(1), bad, T(1)); }, "volume");
+    test::require_parameter_error([&] { water.prepare(T(1), T(1), bad); }, "footprint");
+  }
+  // zero volume and footprint are a column that weighs and drags nothing
+  CHECK_NOTHROW(water.prepare(T(1), T(0), T(0)));
+  CHECK(water.prepare(T(1), T(0), T(0)).total(T(-0.5), T(2)) == T(0));
 }
