@@ -173,3 +173,107 @@ TEMPLATE_TEST_CASE("a free spinning body turns by w t, unless a sphere scene opt
   leapfrog(p, nw, T(1e-3));
   CHECK(p.orientation[0].coeffs() == before.coeffs());
 }
+
+namespace {
+template <class T> Vec3<T> random_direction(test::Uniform& u) {
+  for (;;) {
+    const Eigen::Vector3d v(u(-1, 1), u(-1, 1), u(-1, 1));
+    if (v.norm() > 0.1 && v.norm() <= 1) return v.normalized().cast<T>();
+  }
+}
+} // namespace
+
+TEMPLATE_TEST_CASE("a step's turn is AngleAxis(|w| dt, w/|w|) on both sides of the series' threshold", "[scene][integrator]",
+                   float, double) {
+  using T = TestType;
+  test::Uniform u(5);
+  // angles |w| dt from 1e-12 rad to 2e-2 rad on a log grid, with the series' threshold h = 1e-3
+  // (angle 2e-3) approached from both sides
+  std::vector<double> angles;
+  for (int i = 0; i <= 40; ++i) angles.push_back(std::pow(10.0, -12.0 + 10.3 * i / 40));
+  for (const double f : {1 - 1e-6, 1 - 1e-9, 1 + 1e-9, 1 + 1e-6}) angles.push_back(2e-3 * f);
+  int series = 0, exact = 0;
+  for (const double angle : angles)
+    for (const double dt : {1e-4, 2.5e-3}) {
+      const Vec3<T> axis = random_direction<T>(u);
+      const Vec3<T> w = T(angle / dt) * axis;
+      const Eigen::Quaternion<T> q = scene::detail::turn(w, T(dt));
+      const Eigen::Quaternion<T> ref(Eigen::AngleAxis<T>(w.norm() * T(dt), w.normalized()));
+      INFO("angle " << angle << " dt " << dt);
+      (w.squaredNorm() * T(dt * dt / 4) < T(1e-6) ? series : exact) += 1;
+      // the series of sin h / h and cos h leaves out terms below 1e-20 of the kept ones; what is
+      // left is rounding: a few products and sums on either side (and AngleAxis's sqrt and
+      // normalization), 8 eps of |sin h| on the vector part, 4 eps on cos h
+      CHECK(std::abs(q.w() - ref.w()) <= T(4) * eps<T>);
+      CHECK((q.vec() - ref.vec()).cwiseAbs().maxCoeff() <= T(8) * eps<T> * ref.vec().norm());
+      // unit to rounding: cos^2 + sin^2 of the rounded series, a few eps
+      CHECK(std::abs(q.norm() - T(1)) <= T(4) * eps<T>);
+    }
+  CHECK(series > 40);
+  CHECK(exact > 10);
+}
+
+TEMPLATE_TEST_CASE("renormalized: unit length and the same direction, by the Newton step or the exact division",
+                   "[scene][integrator]", float, double) {
+  using T = TestType;
+  test::Uniform u(9);
+  const T near = std::sqrt(eps<T>); // the switch: |q|^2 - 1 below it takes the Newton step
+  // scale errors (1 + e): far below the switch (double 1e-10, float 1e-5), just below it (|q|^2 - 1
+  // = 0.9 sqrt(eps), where the step's error (3/8) e^2 is largest), and beyond it (1e-3)
+  const T small = T(sizeof(T) >= sizeof(double) ? 1e-10 : 1e-5);
+  for (const T e : {small, -small, T(0.45) * near, T(-0.45) * near, T(1e-3), T(-1e-3), T(0.3)}) {
+    for (int i = 0; i < 50; ++i) {
+      Eigen::Vector4d c(u(-1, 1), u(-1, 1), u(-1, 1), u(-1, 1));
+      c.normalize();
+      const Eigen::Quaternion<T> unit{T(c[3]), T(c[0]), T(c[1]), T(c[2])};
+      Eigen::Quaternion<T> q = unit;
+      q.coeffs() *= T(1) + e;
+      const Eigen::Quaternion<T> r = scene::detail::renormalized(q);
+      INFO("e " << e << " q " << q.coeffs().transpose());
+      // the Newton step's truncation is below half an ulp while |e| < sqrt(eps); with the
+      // roundings of |q|^2, 1 - e/2 and the four products, and of norm() itself: 4 eps
+      CHECK(std::abs(r.norm() - T(1)) <= T(4) * eps<T>);
+      // the same direction: r is q times one positive factor, so r equals q / |q| to that
+      CHECK((r.coeffs() - q.normalized().coeffs()).cwiseAbs().maxCoeff() <= T(4) * eps<T>);
+    }
+  }
+}
+
+TEMPLATE_TEST_CASE("a torque-free body spinning about a principal axis stays unit and turns by |w| t", "[scene][integrator]",
+                   float, double) {
+  using T = TestType;
+  // a sphere-like body (isotropic) and a box rotating about its axis of least inertia (stable:
+  // the Euler terms of the rounding of R^T w do not grow); |w| dt/2 = 7.5e-4 (the series) and 2.5e-3
+  // (AngleAxis); 600 steps, a total turn below pi so that the angle is unambiguous
+  const T dt = T(1e-3);
+  const int steps = 600;
+  for (const bool isotropic : {true, false})
+    for (const T speed : {T(1.5), T(5)}) {
+      INFO((isotropic ? "isotropic" : "box I = (1, 2, 3) 1e-4") << ", |w| = " << speed);
+      Particles<T> p;
+      const Vec3<T> I = isotropic ? Vec3<T>::Constant(T(2e-4)) : Vec3<T>(T(1e-4), T(2e-4), T(3e-4));
+      p.add(Vec3<T>::Zero(), T(0.01), T(1), I);
+      const Eigen::Quaternion<T> q0 =
+          Eigen::Quaternion<T>(Eigen::AngleAxis<T>(T(0.7), Vec3<T>(T(1), T(2), T(-2)).normalized()));
+      p.orientation[0] = q0;
+      const Vec3<T> axis = q0.toRotationMatrix().col(0); // the body's x axis in the world
+      p.angular_velocity[0] = speed * axis;
+      const auto nw = Newton<T>::make(T(0));
+      T worst_norm = 0;
+      for (int n = 0; n < steps; ++n) {
+        leapfrog(p, nw, dt);
+        worst_norm = std::max(worst_norm, std::abs(p.orientation[0].norm() - T(1)));
+      }
+      // renormalized every step: within rounding of unit length all along
+      CHECK(worst_norm <= T(10) * eps<T>);
+      // the closed form exp(w t/2) q0 with t = steps dt: each step's turn and product round to a
+      // few eps and the errors add at most linearly, 8 eps a step
+      const T t = dt * T(steps);
+      const Eigen::Quaternion<T> closed = Eigen::Quaternion<T>(Eigen::AngleAxis<T>(speed * t, axis)) * q0;
+      const Eigen::Quaternion<T> diff = p.orientation[0] * closed.conjugate();
+      CHECK(T(2) * std::asin(std::min(T(1), diff.vec().norm())) <= T(8 * steps) * eps<T>);
+      const Eigen::AngleAxis<T> turned(p.orientation[0] * q0.conjugate());
+      CHECK(std::abs(turned.angle() - speed * t) <= T(8 * steps) * eps<T>);
+      CHECK(std::abs(std::abs(turned.axis().dot(axis)) - T(1)) <= T(8 * steps) * eps<T>);
+    }
+}
