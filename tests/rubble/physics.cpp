@@ -5,7 +5,11 @@
 
 #include <rubble/simulation.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <memory>
+#include <vector>
 
 using namespace icefrac;
 using namespace icefrac::rubble;
@@ -271,4 +275,156 @@ TEST_CASE("same seed, same result - 1 and 2 threads alike", "[rubble][determinis
   T peak = 0;
   for (T p : a.second) peak = std::max(peak, p);
   CHECK(peak > T(0));
+}
+
+TEMPLATE_TEST_CASE("a bond that ends joins the contact list: pushed back together, the blocks repel by Hertz",
+                   "[rubble][bond][contact]", float, double) {
+  using T = TestType;
+  const T b = T(0.5), v = T(5e-3); // [m/s]: delta^F = 0.46 mm in about 0.1 s
+  const auto m = material<T>();
+  RunOptions<T> opt;
+  opt.structure = false;
+  opt.drift_speed = T(0);
+  Rubble<T> r(blocks_field<T>({cube<T>(Vec3<T>(-b / 2, T(0), T(0)), b), cube<T>(Vec3<T>(b / 2, T(0), T(0)), b)}, b), m, opt);
+  REQUIRE(r.bonds() == 1);
+  CHECK(r.contacts() == 0); // a bonded pair is no contact candidate
+  auto& p = r.particles();
+  p.prescribe(0, Vec3<T>::Zero());
+  p.prescribe(1, Vec3<T>(v, T(0), T(0)));
+  std::size_t contacts_while_bonded = 0;
+  while (r.bonds() > 0 && r.time() < T(1)) {
+    r.step();
+    if (r.bonds() > 0) contacts_while_bonded = std::max(contacts_while_bonded, r.contacts());
+  }
+  REQUIRE(r.bonds() == 0);
+  CHECK(contacts_while_bonded == 0);
+  // on the step the bond ended the pair joined the list (the blocks moved 0.5 mm, far less than
+  // the search margin, so no search was due: the bond's end alone put it there)
+  CHECK(r.contacts() == 1);
+  // pushed back until the contact spheres (radius b/2 each) overlap by 0.1 mm, then held still
+  p.prescribe(1, Vec3<T>(-v, T(0), T(0)));
+  const auto overlap = [&] { return p.radius[0] + p.radius[1] - (p.position[1] - p.position[0]).norm(); };
+  while (overlap() < T(1e-4) && r.time() < T(2)) r.step();
+  REQUIRE(overlap() >= T(1e-4));
+  p.prescribe(1, Vec3<T>::Zero());
+  const T delta = overlap();
+  r.step(); // at rest: no dashpot, no friction, the Hertz force alone
+  const T R = p.radius[0] * p.radius[1] / (p.radius[0] + p.radius[1]);
+  const T F = m.block_block().response(delta, R).force;
+  REQUIRE(F > T(0));
+  // block 0 is pushed away (-x) by F, block 1 the other way; held blocks feel no water. The
+  // overlap is a difference of positions near 0.25 m: a few of their ulps, relative to 0.1 mm,
+  // times 3/2 for delta^(3/2), bound the difference
+  const T tol = T(1.5) * T(4) * test::eps<T> * b / delta + T(8) * test::eps<T>;
+  CHECK(p.force[0][0] == Approx(-F).epsilon(tol));
+  CHECK(p.force[1][0] == Approx(F).epsilon(tol));
+  CHECK(std::abs(p.force[0][1]) <= tol * F);
+  CHECK(std::abs(p.force[0][2]) <= tol * F);
+}
+
+TEMPLATE_TEST_CASE("a bond on its rise pulls with k A delta, the sum of its four points' law.update() tractions",
+                   "[rubble][bond]", float, double) {
+  using T = TestType;
+  const T b = T(0.5);
+  const auto m = material<T>();
+  RunOptions<T> opt;
+  opt.structure = false;
+  opt.drift_speed = T(0);
+  const auto make = [&] {
+    Rubble<T> r(blocks_field<T>({cube<T>(Vec3<T>(-b / 2, T(0), T(0)), b), cube<T>(Vec3<T>(b / 2, T(0), T(0)), b)}, b), m, opt);
+    r.particles().prescribe(0, Vec3<T>::Zero());
+    r.particles().prescribe(1, Vec3<T>::Zero());
+    return r;
+  };
+  const Rubble<T> probe = make();
+  const auto& law = probe.law(0);
+  const T A = probe.field().faces.front().area, end = law.curve().rise_end();
+  // separations of powers of 2, about a third of the rise: the block's position 0.25 + delta and
+  // the point separations are then exact, and so is the bond frame (the blocks do not turn)
+  const T dn = std::exp2(std::floor(std::log2(end * law.delta_I_F() / T(3))));
+  const T ds = std::exp2(std::floor(std::log2(end * law.delta_II_F() / T(3))));
+  for (const Vec3<T>& delta : {Vec3<T>(dn, T(0), T(0)), Vec3<T>(T(0), ds, T(0)), Vec3<T>(T(0), T(0), ds),
+                               Vec3<T>(-dn, T(0), T(0)), Vec3<T>(dn, ds, -ds), Vec3<T>(-dn, -ds, ds)}) {
+    INFO("block 1 moved by " << delta.transpose());
+    Rubble<T> r = make();
+    r.particles().position[1] += delta;
+    r.step(); // the blocks are held: they feel the bond alone and stay put
+    // every point has separation delta: in the bond frame (normal x, tangents the other two) the
+    // law's traction, the same for the 4 points; each carries A/4 of it, block 0 the sum
+    const auto t = law.update(CohesiveState<T>{}, Vec3<T>(delta[1], delta[2], delta[0]));
+    REQUIRE(t.status == Status::ok);
+    REQUIRE(t.lambda <= end);
+    const Vec3<T> expected = A * Vec3<T>(t.traction[2], t.traction[0], t.traction[1]);
+    // a held block feels no water: its force is the bond's alone. The 4 equal point forces
+    // (A/4) t sum exactly (times 4, a power of 2), and A/4 is exact: equal to rounding
+    const Vec3<T> bond = r.particles().force[0];
+    for (int c = 0; c < 3; ++c) CHECK(bond[c] == Approx(expected[c]).epsilon(4 * test::eps<T>).margin(1e-30));
+    // the stiffnesses the law states: k_N = E_N (opening), (1 + STFSF) E_N (closing), k_T = E_T
+    // in pure modes (the mixed-mode lengths are the pure ones there to a few roundings)
+    const bool pure_normal = delta[1] == T(0) && delta[2] == T(0), pure_shear = delta[0] == T(0);
+    if (pure_normal) {
+      const T k = delta[0] > T(0) ? law.normal_stiffness() : law.compression_stiffness();
+      CHECK(bond[0] == Approx(k * A * delta[0]).epsilon(16 * test::eps<T>));
+    }
+    if (pure_shear) {
+      CHECK(bond[1] == Approx(law.shear_stiffness() * A * delta[1]).epsilon(16 * test::eps<T>).margin(1e-30));
+      CHECK(bond[2] == Approx(law.shear_stiffness() * A * delta[2]).epsilon(16 * test::eps<T>).margin(1e-30));
+    }
+    // block 1 feels the opposite
+    CHECK(r.particles().force[1] == -bond);
+  }
+}
+
+TEMPLATE_TEST_CASE("a bond's 4 points at once give the forces and moments of the point-by-point path", "[rubble][bond]",
+                   float, double) {
+  using T = TestType;
+  const T b = T(0.5);
+  const auto m = material<T>();
+  // with the work book on, every bond takes the point-by-point path (it needs each point's
+  // force); without it, a bond on its rise takes the 4 lanes at once. Block 1 moved and turned
+  // a little, so that the 4 points have different separations (bending and torsion)
+  test::Uniform u(3);
+  for (int c = 0; c < 6; ++c) {
+    std::array<Rubble<T>*, 2> runs{};
+    std::vector<std::unique_ptr<Rubble<T>>> keep;
+    const Vec3<double> dir(u(-1, 1), u(-1, 1), u(-1, 1)), axis = Vec3<double>(u(-1, 1), u(-1, 1), u(-1, 1)).normalized();
+    for (const bool book : {false, true}) {
+      RunOptions<T> opt;
+      opt.structure = false;
+      opt.drift_speed = T(0);
+      opt.work_book = book;
+      keep.push_back(std::make_unique<Rubble<T>>(
+          blocks_field<T>({cube<T>(Vec3<T>(-b / 2, T(0), T(0)), b), cube<T>(Vec3<T>(b / 2, T(0), T(0)), b)}, b), m, opt));
+      runs[book] = keep.back().get();
+    }
+    const auto& law = runs[0]->law(0);
+    const T reach = law.curve().rise_end() * std::min(law.delta_I_F(), law.delta_II_F()) / T(8); // [m]: every point well on the rise
+    for (Rubble<T>* r : runs) {
+      auto& p = r->particles();
+      p.prescribe(0, Vec3<T>::Zero());
+      p.prescribe(1, Vec3<T>::Zero());
+      p.position[1] += reach * dir.cast<T>();
+      p.orientation[1] = Eigen::Quaternion<T>(Eigen::AngleAxis<T>(T(reach / b), axis.cast<T>()));
+      r->step();
+    }
+    INFO("case " << c);
+    const auto& lanes = runs[0]->particles();
+    const auto& points = runs[1]->particles();
+    // the same point forces, summed in another order ((F0 + F2) + (F1 + F3) against (F0 + F1) +
+    // (F2 + F3)): a few roundings of the largest point force, which is below k A/4 times the
+    // largest point separation; the moments their arms (b/2) times that
+    const T F = std::max(law.normal_stiffness(), law.shear_stiffness()) * runs[0]->field().faces.front().area * T(2) * reach;
+    for (std::size_t q = 0; q < 2; ++q) {
+      CHECK((lanes.force[q] - points.force[q]).cwiseAbs().maxCoeff() <= T(8) * test::eps<T> * F);
+      CHECK((lanes.torque[q] - points.torque[q]).cwiseAbs().maxCoeff() <= T(8) * test::eps<T> * F * b);
+    }
+    // and the same histories: on the rise lambda_max is this step's lambda (bit for bit: the
+    // cohesive lanes test; here to a few roundings)
+    for (std::size_t k = 0; k < 4; ++k) {
+      const T a = runs[0]->bond_list().state[0].point[k].lambda_max, e = runs[1]->bond_list().state[0].point[k].lambda_max;
+      CHECK(a > T(0));
+      CHECK(a < law.curve().rise_end()); // so the lanes were taken
+      CHECK(a == Approx(e).epsilon(8 * test::eps<T>));
+    }
+  }
 }
