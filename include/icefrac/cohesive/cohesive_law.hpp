@@ -47,6 +47,21 @@
 
 namespace icefrac {
 
+namespace detail {
+/// The correctly rounded square root of a scalar or of each coefficient of an Eigen array. Eigen's
+/// own float packet sqrt is an approximate reciprocal root with a Newton step (EIGEN_FAST_MATH),
+/// up to 4 ulp off std::sqrt; the double one is the exact instruction.
+template <class V> V exact_sqrt(const V& x) noexcept {
+  if constexpr (std::is_arithmetic_v<V>) {
+    return std::sqrt(x);
+  } else {
+    using T = typename V::Scalar;
+    if constexpr (std::is_same_v<T, double>) return x.sqrt();
+    else return x.unaryExpr([](T v) { return std::sqrt(v); });
+  }
+}
+} // namespace detail
+
 /// The single-mode data every mixed-mode policy may read (built and cached by the law).
 template <class T> struct CohesiveModes {
   T normal_strength;  ///< T [Pa] peak traction in mode I
@@ -104,10 +119,10 @@ public:
 private:
   // [(c2 T/G_IC)^XMU + (s2 S/G_IIC)^XMU]^(1/XMU) [1/m], the two common exponents without pow()
   template <class V> V criterion(const CohesiveModes<T>& d, const V& c2, const V& s2) const noexcept {
-    using std::pow, std::sqrt;
+    using std::pow;
     const V a = c2 * d.normal_ratio, b = s2 * d.shear_ratio;
     if (xmu_ == T(1)) return a + b;
-    if (xmu_ == T(2)) return sqrt(a * a + b * b);
+    if (xmu_ == T(2)) return detail::exact_sqrt<V>(a * a + b * b);
     return pow(V(pow(a, xmu_) + pow(b, xmu_)), T(1) / xmu_);
   }
   T xmu_;
@@ -349,7 +364,7 @@ public:
     const V inv_n2 = (a2 + b2).inverse();
     const UltimateLengths<V> iL = mix_.inverse_lengths(modes_, V(a2 * inv_n2), V(b2 * inv_n2));
     const V q2 = a2 * iL.normal * iL.normal + b2 * iL.shear * iL.shear;
-    const V lambda = q2.sqrt();
+    const V lambda = detail::exact_sqrt(q2);
     const V lmax = (lambda > lambda_max).select(lambda, lambda_max);
     const bool ok = ((largest >= direct_min) && (largest <= direct_max) && (d3.abs() <= direct_max) &&
                      (q2 >= std::numeric_limits<T>::min()) && (q2 <= std::numeric_limits<T>::max()) &&
