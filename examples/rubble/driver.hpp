@@ -1,7 +1,7 @@
 #pragma once
 // icefrac-rubble: the whole program is run_cli() (main() only calls it), so tests drive it
 // directly. The jobs have a file each: config.hpp (options and presets), run.hpp (the run loop,
-// 50 Hz sampling, statistics), report.hpp (summary.json, pictures, the comparison table).
+// sampling at the measured rate, statistics), report.hpp (summary.json, pictures, the comparison table).
 #include "config.hpp"
 #include "ensemble.hpp"
 #include "report.hpp"

@@ -62,7 +62,7 @@ template <class T> struct RunOptions {
   bool crushing = true;        ///< bulk compressive strength C_x caps compression (seed 001 eq 6-7)
   T erosion = T(1);            ///< a block crushed against the structure through this fraction of its extent is eroded [-]
   bool pile_up = true;         ///< the ice of a crushed-through block piles up beside the wall instead of vanishing (body_forces.hpp)
-  bool work_book = false;      ///< keep bond_work(), the trapezoidal work of the bond forces: a check of the law's own dissipation that costs a sixth of the bond step
+  bool work_book = false;      ///< keep bond_work(), the trapezoidal work of the bond forces: a check of the law's own dissipation (48 bytes read and written per point, and the point-by-point path for every bond)
 };
 
 /// What a bond's step needs of its face, in the blocks' initial frames (constant): the 4 points
