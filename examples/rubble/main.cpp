@@ -3,6 +3,6 @@
 #include "driver.hpp"
 
 int main(int argc, char** argv) {
-  icefrac::scene::passive_waits_by_default(argv);
+  icefrac::scene::short_waits_by_default(argv);
   return icefrac::rubble::run_cli(argc, argv);
 }

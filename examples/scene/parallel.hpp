@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdlib>
 #include <cstring>
+#include <string>
 
 #if defined(_OPENMP)
 #include <omp.h>
@@ -32,26 +33,34 @@ inline void set_threads(int n) noexcept {
 #endif
 }
 
-/// OpenMP's wait policy (the OMP_WAIT_POLICY environment variable, or "" when unset).
-inline const char* wait_policy() noexcept {
-  const char* v = std::getenv("OMP_WAIT_POLICY");
-  return v ? v : "";
+/// OpenMP's wait policy: the OMP_WAIT_POLICY environment variable, else "spin N" for a
+/// GOMP_SPINCOUNT of N, else "" (libgomp's default).
+inline std::string wait_policy() {
+  if (const char* v = std::getenv("OMP_WAIT_POLICY")) return v;
+  if (const char* n = std::getenv("GOMP_SPINCOUNT")) return std::string("spin ") + n;
+  return "";
 }
 
+/// The spin count a driver waits with unless the user chose a policy: about a microsecond.
+inline constexpr const char* short_spin = "1000";
+
 /// A driver's first call: unless the user chose a wait policy (OMP_WAIT_POLICY or
-/// GOMP_SPINCOUNT), runs the program again with OMP_WAIT_POLICY=passive. libgomp reads the
-/// policy once, before main, and by default a thread that reaches a barrier first spins for
-/// its partner: on a machine whose other jobs deschedule that partner, every barrier then waits
-/// a time slice (2 threads 3x slower than 1 on the cylinder at load 4; passive 1.5x faster
-/// than 1, docs/performance.md "Where the step goes"). exec keeps the process id, so signals and parents
-/// see one process; if exec fails the run goes on with the spinning default. Not under valgrind,
-/// whose tool would not follow the exec (the callgrind recipes of docs/performance.md).
-inline void passive_waits_by_default([[maybe_unused]] char** argv) noexcept {
+/// GOMP_SPINCOUNT), runs the program again with GOMP_SPINCOUNT=1000. libgomp reads the policy
+/// once, before main. By default a thread that reaches a barrier first spins for its partner
+/// for about a millisecond: on a machine whose other jobs deschedule that partner, every barrier
+/// then waits a time slice (2 threads 3x slower than 1 on the cylinder at load 4). Sleeping at
+/// once (the passive policy) costs a wake-up at every barrier instead: the rubble's 0.3 s default
+/// ran 2 threads slower than 1 on an idle machine. A short spin is as fast as passive when
+/// loaded and as fast as spinning when idle (docs/performance.md "Where the step goes"). exec
+/// keeps the process id, so signals and parents see one process; if exec fails the run goes on
+/// with the default. Not under valgrind, whose tool would not follow the exec (the callgrind
+/// recipes of docs/performance.md).
+inline void short_waits_by_default([[maybe_unused]] char** argv) noexcept {
 #if defined(_OPENMP) && defined(__linux__)
   if (std::getenv("OMP_WAIT_POLICY") || std::getenv("GOMP_SPINCOUNT")) return;
   // under valgrind (its preload library) exec would leave the tool: profile the run as it is
   if (const char* pre = std::getenv("LD_PRELOAD"); pre && std::strstr(pre, "vgpreload")) return;
-  if (setenv("OMP_WAIT_POLICY", "passive", 1) != 0) return;
+  if (setenv("GOMP_SPINCOUNT", short_spin, 1) != 0) return;
   execv("/proc/self/exe", argv);
 #endif
 }

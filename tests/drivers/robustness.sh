@@ -14,7 +14,7 @@
 #   summary.json with "interrupted": true and less reached than requested. full-disk: each
 #   driver whose write fails (EFBIG under a file-size limit; ENOSPC on a 64 KiB tmpfs as root)
 #   exits 1 naming the file and keeps what it wrote; 77 only if no limit can be set (1 if CI=true).
-#   wait-policy: a run records OpenMP's wait policy, passive unless the caller set one.
+#   wait-policy: a run records OpenMP's wait policy, a short spin unless the caller set one.
 set -u
 kind=$1 driver=$2 work=$3 cmake=$4 json=$5
 failures=0
@@ -167,14 +167,14 @@ if [ "$kind" = interrupt ]; then
 fi
 
 if [ "$kind" = wait-policy ]; then
-  # unless the user chose one, a driver re-runs itself with OpenMP's passive wait policy
-  # (scene/parallel.hpp); a policy the user set is kept
+  # unless the user chose one, a driver re-runs itself with a short spin before OpenMP's threads
+  # sleep (scene/parallel.hpp); a policy the user set is kept
   for policy in unset active; do
     out=run_$policy
     if [ $policy = unset ]; then
       # shellcheck disable=SC2046
       env -u OMP_WAIT_POLICY -u GOMP_SPINCOUNT "$driver" $(tiny "$driver") $(short_run "$driver") --out $out > /dev/null 2> stderr.txt < /dev/null
-      expected=passive
+      expected="spin 1000"
     else
       # shellcheck disable=SC2046
       env OMP_WAIT_POLICY=$policy "$driver" $(tiny "$driver") $(short_run "$driver") --out $out > /dev/null 2> stderr.txt < /dev/null
@@ -183,7 +183,7 @@ if [ "$kind" = wait-policy ]; then
     rc=$?
     [ $rc -eq 0 ] || { fail "$policy: exit $rc ($(head -c 300 stderr.txt))"; continue; }
     got=$(field $out/summary.json omp_wait_policy)
-    [ "$got" = $expected ] || fail "OMP_WAIT_POLICY $policy: the run used '$got', expected $expected"
+    [ "$got" = "$expected" ] || fail "OMP_WAIT_POLICY $policy: the run used '$got', expected $expected"
     echo "OMP_WAIT_POLICY $policy: the run used $got"
   done
   exit $((failures > 0))
