@@ -98,18 +98,16 @@ template <class T> void Rubble<T>::admit(std::vector<scene::Pair>& pairs) {
   scene::Interactions<T, ContactState<T>> next;
   next.reserve(contacts_.size() + pairs.size());
   std::size_t old = 0;
+  const auto keep = [&](std::size_t k) { // an existing contact, with its history
+    next.add(contacts_.pair[k], contacts_.state[k]);
+    next.normal.back() = contacts_.normal[k];
+  };
   for (const scene::Pair& pr : pairs) {
-    for (; old < contacts_.size() && contacts_.pair[old] < pr; ++old) {
-      next.add(contacts_.pair[old], contacts_.state[old]);
-      next.normal.back() = contacts_.normal[old];
-    }
+    for (; old < contacts_.size() && contacts_.pair[old] < pr; ++old) keep(old);
     if (old < contacts_.size() && contacts_.pair[old] == pr) continue; // already a candidate
     next.add(pr, {});
   }
-  for (; old < contacts_.size(); ++old) {
-    next.add(contacts_.pair[old], contacts_.state[old]);
-    next.normal.back() = contacts_.normal[old];
-  }
+  for (; old < contacts_.size(); ++old) keep(old);
   contacts_ = std::move(next);
 }
 

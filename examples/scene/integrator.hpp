@@ -59,7 +59,7 @@ template <class T> Eigen::Quaternion<T> turn(const Vec3<T>& w, T dt) noexcept {
 /// step of 1/sqrt at 1, q (1 - e/2) with e = |q|^2 - 1, whose error (3/8) e^2 is below half an ulp
 /// while |e| < sqrt(eps): no square root, no division.
 template <class T> Eigen::Quaternion<T> renormalized(const Eigen::Quaternion<T>& q) noexcept {
-  static const T near = std::sqrt(std::numeric_limits<T>::epsilon());
+  constexpr T near = sizeof(T) >= sizeof(double) ? T(0x1p-26) : T(0x1p-12); // sqrt(eps), or just under it
   const T e = q.squaredNorm() - T(1);
   Eigen::Quaternion<T> r = q;
   if (std::abs(e) < near) r.coeffs() *= T(1) - e / T(2);
