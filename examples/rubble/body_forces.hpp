@@ -180,9 +180,9 @@ template <class T> std::pair<Vec3<T>, Vec3<T>> Rubble<T>::hydro(std::size_t q) c
 template <class T> std::pair<Vec3<T>, Vec3<T>> Rubble<T>::hydro(std::size_t q, const Mat3<T>& R) const noexcept {
   using V = Eigen::Array<T, 8, 1>; // the 8 corners at once
   // corner c's arm is +-ax +-ay +-az with ax = h_x R e_x etc., + where bit 0, 1, 2 of c is set
-  static const V sx = (V() << -1, 1, -1, 1, -1, 1, -1, 1).finished();
-  static const V sy = (V() << -1, -1, 1, 1, -1, -1, 1, 1).finished();
-  static const V sz = (V() << -1, -1, -1, -1, 1, 1, 1, 1).finished();
+  const V sx = (V() << -1, 1, -1, 1, -1, 1, -1, 1).finished();
+  const V sy = (V() << -1, -1, 1, 1, -1, -1, 1, 1).finished();
+  const V sz = (V() << -1, -1, -1, -1, 1, 1, 1, 1).finished();
   const Block<T>& b = field_.blocks[q];
   const Vec3<T> ax = b.half[0] * R.col(0), ay = b.half[1] * R.col(1), az = b.half[2] * R.col(2);
   const V arm_x = (sx * ax[0] + sy * ay[0]) + sz * az[0];
