@@ -6,6 +6,8 @@
 // driving the end particles (Yade's UniaxialStrainer).
 #include "config.hpp"
 
+#include <icefrac/bond/cpm_lanes.hpp>
+
 #include <scene/budget.hpp>
 #include <scene/integrator.hpp>
 #include <scene/interactions.hpp>
@@ -271,6 +273,37 @@ private:
     return f;
   }
 
+  /// cpm() for W cohesive bonds at once (SortedBonds' lanes): lane by lane the same bits.
+  template <int W>
+  [[gnu::always_inline]] static scene::SphereForceLanes<T, W> cpm_lanes(const CpmBond<T>& law, const std::uint32_t (&k)[W],
+                                                                        const LaneMask<T, W>& active,
+                                                                        const scene::SphereContactLanes<T, W>& g, Link* links) {
+    using L = Lanes<T, W>;
+    using L3 = LaneVec3<T, W>;
+    const auto field = [&](auto member) { return L([&](auto l) { return links[k[l]].*member; }); };
+    CpmStateLanes<T, W> s;
+    s.kappa = L([&](auto l) { return links[k[l]].cpm.kappa; });
+    s.omega = L([&](auto l) { return links[k[l]].cpm.omega; });
+    s.eps_n_pl = L([&](auto l) { return links[k[l]].cpm.eps_n_pl; });
+    s.eps_t_pl = L3::gather([&](int l) -> const V3& { return links[k[l]].cpm.eps_t_pl; });
+    const L inv_length = field(&Link::inv_length);
+    const L eps_n = (g.distance - field(&Link::ref_length)) * inv_length;
+    const L3 eps_t = g.rotate(L3::gather([&](int l) -> const V3& { return links[k[l]].eps_t; })) + g.shear_increment * inv_length;
+    const CpmResultLanes<T, W> r = update_lanes(law, s, eps_n, eps_t);
+    // a bond whose status is not ok keeps its state and gives no force; a broken one ends
+    const auto carries = r.ok && !r.broken;
+    for (int l = 0; l < W; ++l)
+      if (active[l] && carries[l]) {
+        Link& link = links[k[l]];
+        link.cpm = {r.state.kappa[l], r.state.omega[l], r.state.eps_n_pl[l], r.state.eps_t_pl.lane(l)};
+        link.eps_t = eps_t.lane(l);
+      }
+    scene::SphereForceLanes<T, W> f;
+    f.force = select(carries, field(&Link::area) * (r.sigma_n * g.normal + r.sigma_t), L3::zero());
+    f.keep = !r.broken;
+    return f;
+  }
+
   /// Contact detection with a Verlet margin (Yade's collider with verletDist).
   void detect() {
     for (std::size_t k = 0; k < contacts_.size(); ++k) { // forget candidates that drifted apart
@@ -347,12 +380,13 @@ private:
     }
     std::fill(drifts_.begin(), drifts_.end(), T(0));
     // the bond law holds its own copy of the CPM constants (SortedBonds copies the law per part)
-    const auto bond_law = [this, law = law_](std::size_t k, const SphereContact<T>& g, Link& l)
-                              __attribute__((always_inline)) { return cpm(law, bonds_.pair, k, g, l); };
+    const auto bond_lanes = [law = law_](const std::uint32_t(&k)[lanes], const LaneMask<T, lanes>& active,
+                                         const SphereContactLanes<T, lanes>& g, Link* links)
+                                __attribute__((always_inline)) { return cpm_lanes<lanes>(law, k, active, g, links); };
     const auto contact_law = [this](std::size_t k, const SphereContact<T>& g, Link& l) { return cpm(law_, contacts_.pair, k, g, l); };
     const bool contacts = contacts_.size() > 0; // the same on every thread
     parallel_region(std::ptrdiff_t(interactions), [&] {
-      bonds_.compute_in_team(p_, dt_, bond_law);
+      bonds_.compute_lanes_in_team<lanes>(p_, dt_, bond_lanes);
       if (contacts) contacts_.compute_spheres_in_team(p_, dt_, contact_law);
       T drift = 0; // this thread's largest squared drift, NaN once one is NaN
       team_for(std::ptrdiff_t(p_.size()), [&](std::ptrdiff_t qq) {
@@ -434,6 +468,9 @@ private:
     if (hooks_.stop_requested && hooks_.stop_requested()) { res_.interrupted = true; res_.stop_reason = "interrupted"; return false; }
     return true;
   }
+
+  // bonds side by side in the bond pass (SIMD lanes: 2 packets of 2 doubles in the baseline build)
+  static constexpr int lanes = 2;
 
   const Options& o_;
   const Hooks& hooks_;

@@ -14,10 +14,17 @@
 // their k, follow all of i's own bonds). Any partition gives the same sums.
 //
 // The law is the one Interactions::compute_spheres takes for a central force:
-//   SphereForce<T> law(std::size_t k, const SphereContact<T>& g, State& s).
+//   SphereForce<T> law(std::size_t k, const SphereContact<T>& g, State& s),
+// or one over W bonds at once in SIMD lanes (compute_lanes_in_team):
+//   SphereForceLanes<T, W> law(const std::uint32_t (&k)[W], LaneMask<T, W> active,
+//                              const SphereContactLanes<T, W>& g, State* states),
+// which must leave the states and forces of inactive lanes alone. The lanes change only how
+// the bonds' forces are computed, not the order they are summed in: a law whose lanes match its
+// scalar form bit for bit gives the scalar pass's bits.
 #include "interactions.hpp"
 #include "parallel.hpp"
 #include "particles.hpp"
+#include "sphere_lanes.hpp"
 
 #include <icefrac/core/error.hpp>
 
@@ -117,6 +124,12 @@ public:
     team_for(std::ptrdiff_t(parts_), [&](std::ptrdiff_t t) { compute_part(p, dt, law, std::size_t(t)); });
   }
 
+  /// compute_in_team with a law over W bonds at once: the bonds' geometry and laws of a block in
+  /// lanes of W live bonds, then the block's sums in the scalar pass's order.
+  template <int W, class LaneLaw> void compute_lanes_in_team(Particles<T>& p, T dt, LaneLaw&& law) {
+    team_for(std::ptrdiff_t(parts_), [&](std::ptrdiff_t t) { compute_part_lanes<W>(p, dt, law, std::size_t(t)); });
+  }
+
   /// Adds to f and t the shares of particle q's cross bonds (after compute_in_team's barrier).
   [[gnu::always_inline]] void add_cross(std::size_t q, Vec3<T>& f, Vec3<T>& t) const noexcept {
     for (std::uint32_t r = out_begin_[q]; r < out_end_[q]; ++r) {
@@ -214,6 +227,103 @@ private:
           tq = p.torque[std::size_t(current)];
         }
         const Share b = bond(p, a, dt, law, k, s[k - b0]);
+        p.force[std::size_t(pr.j)] -= b.force;
+        p.torque[std::size_t(pr.j)] += (p.radius[std::size_t(pr.j)] - b.half) * b.c;
+        f += b.force;
+        tq += (p.radius[std::size_t(pr.i)] - b.half) * b.c;
+      }
+    }
+    if (current >= 0) {
+      p.force[std::size_t(current)] = f;
+      p.torque[std::size_t(current)] = tq;
+    }
+  }
+
+  // The shares of bonds ks[0..count) into out[0..count), W live bonds at a time (a dead bond's
+  // share is zero, as bond() gives it).
+  template <int W, class LaneLaw>
+  [[gnu::always_inline]] static void lane_shares(const ParticleView<T>& p, const Arrays& a, T dt, LaneLaw& law,
+                                                 const std::uint32_t* ks, std::size_t count, Share* out) {
+    using L3 = LaneVec3<T, W>;
+    std::uint32_t live[block];
+    std::size_t n = 0;
+    for (std::size_t m = 0; m < count; ++m) {
+      if (a.alive[ks[m]]) live[n++] = std::uint32_t(m);
+      else out[m] = {Vec3<T>::Zero(), Vec3<T>::Zero(), T(0)};
+    }
+    for (std::size_t g0 = 0; g0 < n; g0 += W) {
+      std::uint32_t slot[W], k[W];
+      int i[W], j[W];
+      for (int l = 0; l < W; ++l) { // a short group repeats its last bond in inactive lanes
+        slot[l] = live[std::min(g0 + std::size_t(l), n - 1)];
+        k[l] = ks[slot[l]];
+        i[l] = a.pair[k[l]].i;
+        j[l] = a.pair[k[l]].j;
+      }
+      const LaneMask<T, W> active = Lanes<T, W>([](auto l) { return T(int(l)); }) < Lanes<T, W>(T(n - g0));
+      const L3 previous = L3::gather([&](int l) -> const Vec3<T>& { return a.normal[k[l]]; });
+      const SphereContactLanes<T, W> g = sphere_contact_lanes<W>(p, i, j, previous, dt);
+      const int lanes = int(std::min<std::size_t>(W, n - g0));
+      for (int l = 0; l < lanes; ++l) a.normal[k[l]] = g.normal.lane(l);
+      const SphereForceLanes<T, W> f = law(k, active, static_cast<const SphereContactLanes<T, W>&>(g), a.state);
+      const L3 c = g.normal.cross(f.force);
+      const Lanes<T, W> half = g.penetration / Lanes<T, W>(T(2));
+      for (int l = 0; l < lanes; ++l) {
+        if (!f.keep[l]) a.alive[k[l]] = 0;
+        out[slot[l]] = {f.force.lane(l), c.lane(l), T(half[l])};
+      }
+    }
+  }
+
+  template <int W, class LaneLaw> void compute_part_lanes(Particles<T>& particles, T dt, const LaneLaw& shared_law, std::size_t t) {
+    LaneLaw law = shared_law; // a local copy, as compute_part's
+    const ParticleView<T> p(particles);
+    const Arrays a{pair.data(), state.data(), normal.data(), alive.data()};
+    const Pair* const pairs = a.pair;
+    const int lo = cut_[t], hi = cut_[t + 1];
+    for (int q = lo; q < hi; ++q) {
+      p.force[std::size_t(q)].setZero();
+      p.torque[std::size_t(q)].setZero();
+    }
+    std::uint32_t ks[block];
+    Share share[block];
+    // the cross bonds whose j this part owns, in blocks, in the order compute_part takes them
+    const std::vector<Incoming>& incoming = incoming_[t];
+    for (std::size_t b0 = 0; b0 < incoming.size(); b0 += block) {
+      const std::size_t count = std::min(block, incoming.size() - b0);
+      for (std::size_t m = 0; m < count; ++m) ks[m] = incoming[b0 + m].k;
+      lane_shares<W>(p, a, dt, law, ks, count, share);
+      for (std::size_t m = 0; m < count; ++m) {
+        const Incoming& in = incoming[b0 + m];
+        const Pair pr = pairs[in.k];
+        const Share& b = share[m];
+        p.force[std::size_t(pr.j)] -= b.force;
+        p.torque[std::size_t(pr.j)] += (p.radius[std::size_t(pr.j)] - b.half) * b.c;
+        record_[in.record] = {b.force, (p.radius[std::size_t(pr.i)] - b.half) * b.c};
+      }
+    }
+    // this part's own bonds, as compute_part sums them
+    const std::size_t begin = first_[t], end = first_[t + 1];
+    int current = -1;
+    Vec3<T> f = Vec3<T>::Zero(), tq = Vec3<T>::Zero();
+    for (std::size_t b0 = begin; b0 < end; b0 += block) {
+      const std::size_t b1 = std::min(end, b0 + block);
+      std::size_t count = 0;
+      for (std::size_t k = b0; k < b1; ++k)
+        if (pairs[k].j < hi) ks[count++] = std::uint32_t(k); // a cross bond is j's part's
+      lane_shares<W>(p, a, dt, law, ks, count, share);
+      for (std::size_t m = 0; m < count; ++m) {
+        const Pair pr = pairs[ks[m]];
+        if (pr.i != current) {
+          if (current >= 0) {
+            p.force[std::size_t(current)] = f;
+            p.torque[std::size_t(current)] = tq;
+          }
+          current = pr.i;
+          f = p.force[std::size_t(current)];
+          tq = p.torque[std::size_t(current)];
+        }
+        const Share& b = share[m];
         p.force[std::size_t(pr.j)] -= b.force;
         p.torque[std::size_t(pr.j)] += (p.radius[std::size_t(pr.j)] - b.half) * b.c;
         f += b.force;

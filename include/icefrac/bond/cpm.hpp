@@ -173,23 +173,27 @@ concept CpmDamageLaw = requires(T k, T e0, T ef, const CpmDamageConstants<T>& c)
 /// instead of (1 - s). The stress is still exactly on the yield circle; the missing part of the
 /// plastic strain shows up as a slightly larger trial stress on the next step (docs/cpm.md, step 8).
 struct YadeLaggedPlasticStrain {
-  template <class T> static Vec3<T> increment(const Vec3<T>& sigma_returned, const Vec3<T>& /*trial*/, T s, T inv_G) noexcept {
-    return sigma_returned * ((T(1) - s) * inv_G);
+  /// V a Vec3<T> and S its T, or W of them side by side (core/lanes.hpp: LaneVec3, Lanes).
+  template <class V, class S> static V increment(const V& sigma_returned, const V& /*trial*/, S s, S inv_G) noexcept {
+    return sigma_returned * ((S(1) - s) * inv_G);
   }
 };
 
 /// The textbook radial return: epsTPl += (1 - s) (epsT - epsTPl) = sigmaT_trial (1 - s) / G, so
 /// that sigmaT = G (epsT - epsTPl) holds exactly after the step.
 struct ReturnMappingPlasticStrain {
-  template <class T> static Vec3<T> increment(const Vec3<T>& /*returned*/, const Vec3<T>& trial, T s, T inv_G) noexcept {
-    return trial * ((T(1) - s) * inv_G);
+  template <class V, class S> static V increment(const V& /*returned*/, const V& trial, S s, S inv_G) noexcept {
+    return trial * ((S(1) - s) * inv_G);
   }
 };
 
 template <class P, class T>
 concept CpmPlasticUpdate = requires(const Vec3<T>& v, T s) {
-  { P::template increment<T>(v, v, s, s) } -> std::convertible_to<Vec3<T>>;
+  { P::increment(v, v, s, s) } -> std::convertible_to<Vec3<T>>;
 };
+
+/// W bonds of one CpmBond at once (bond/cpm_lanes.hpp); a friend, for the law's constants.
+template <class Bond> struct CpmLaneLaw;
 
 // ---------------------------------------------------------------------------------------------
 // Parameters with Yade's names, meanings and defaults.
@@ -567,6 +571,7 @@ public:
   T prestress_strain() const noexcept { return prestress_strain_; }
 
 private:
+  template <class Bond> friend struct CpmLaneLaw;
   T E_, G_, inv_E_, inv_G_, tan_phi_, c0_, xi_, xi2_;
   bool never_damage_;
   T prestress_, prestress_strain_;
