@@ -469,8 +469,9 @@ private:
     return true;
   }
 
-  // bonds side by side in the bond pass (SIMD lanes: 2 packets of 2 doubles in the baseline build)
-  static constexpr int lanes = 2;
+  // bonds side by side in the bond pass: the target's vector width (2 doubles in the baseline
+  // x86-64 build, 8 with -march=native on a processor with AVX-512)
+  static constexpr int lanes = int(stdx::native_simd<T>::size());
 
   const Options& o_;
   const Hooks& hooks_;
