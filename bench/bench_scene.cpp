@@ -13,6 +13,7 @@
 
 #include <icefrac/bond/cpm.hpp>
 #include <icefrac/bond/cpm_ice.hpp>
+#include <icefrac/bond/cpm_lanes.hpp>
 
 #include <benchmark/benchmark.h>
 
@@ -163,6 +164,56 @@ template <class T> void BM_cpm_sorted_pass(benchmark::State& state) {
   state.counters["bonds"] = double(bonds.size());
 }
 BENCHMARK_TEMPLATE(BM_cpm_sorted_pass, double);
+
+/// cpm_bond_force for W bonds at once (update_lanes), lane by lane the same bits.
+template <int W, class T>
+[[gnu::always_inline]] inline SphereForceLanes<T, W> cpm_bond_force_lanes(const CpmBond<T>& law, const std::uint32_t (&k)[W],
+                                                                          const LaneMask<T, W>& active,
+                                                                          const SphereContactLanes<T, W>& g, Bond<T>* bonds) noexcept {
+  using L = Lanes<T, W>;
+  using L3 = LaneVec3<T, W>;
+  CpmStateLanes<T, W> s;
+  s.kappa = L([&](auto l) { return bonds[k[l]].cpm.kappa; });
+  s.omega = L([&](auto l) { return bonds[k[l]].cpm.omega; });
+  s.eps_n_pl = L([&](auto l) { return bonds[k[l]].cpm.eps_n_pl; });
+  s.eps_t_pl = L3::gather([&](int l) -> const Vec3<T>& { return bonds[k[l]].cpm.eps_t_pl; });
+  const L inv_length([&](auto l) { return bonds[k[l]].inv_length; });
+  const L length([&](auto l) { return bonds[k[l]].length; });
+  const L3 eps_t = g.rotate(L3::gather([&](int l) -> const Vec3<T>& { return bonds[k[l]].eps_t; })) + g.shear_increment * inv_length;
+  const CpmResultLanes<T, W> r = update_lanes(law, s, (g.distance - length) * inv_length, eps_t);
+  for (int l = 0; l < W; ++l)
+    if (active[l]) {
+      Bond<T>& b = bonds[k[l]];
+      b.cpm = {r.state.kappa[l], r.state.omega[l], r.state.eps_n_pl[l], r.state.eps_t_pl.lane(l)};
+      b.eps_t = eps_t.lane(l);
+    }
+  const L area([&](auto l) { return bonds[k[l]].area; });
+  return {area * (r.sigma_n * g.normal + r.sigma_t), LaneMask<T, W>(true)};
+}
+
+// The sorted pass with the geometry and the law in SIMD lanes across bonds (the cylinder
+// driver's), as wide as the build's vectors: 2 doubles in the baseline x86-64 build, 8 in the
+// native preset on a processor with AVX-512.
+template <class T> void BM_cpm_sorted_lanes_pass(benchmark::State& state) {
+  constexpr int W = int(stdx::native_simd<T>::size());
+  set_threads(1);
+  Specimen<T> sp;
+  SortedBonds<T, Bond<T>> bonds;
+  for (std::size_t k = 0; k < sp.bonds.size(); ++k) bonds.add(sp.bonds.pair[k], sp.bonds.state[k]);
+  const auto law = CpmBond<T>::make(grinevich2023_ice<T>());
+  const T dt = T(1.3e-6);
+  const auto cpm = [law](const std::uint32_t(&k)[W], const LaneMask<T, W>& active, const SphereContactLanes<T, W>& g,
+                         Bond<T>* b) __attribute__((always_inline)) { return cpm_bond_force_lanes<W>(law, k, active, g, b); };
+  bonds.prepare(sp.p.size(), 1);
+  for (auto _ : state) {
+    bonds.template compute_lanes_in_team<W>(sp.p, dt, cpm);
+    benchmark::DoNotOptimize(sp.p.force[0]);
+  }
+  state.SetItemsProcessed(state.iterations() * std::int64_t(bonds.size()));
+  state.counters["bonds"] = double(bonds.size());
+  state.counters["lanes"] = W;
+}
+BENCHMARK_TEMPLATE(BM_cpm_sorted_lanes_pass, double);
 
 // particles numbered along the Morton curve (the drivers' order) ...
 template <class T> void BM_cpm_interaction_pass(benchmark::State& state) { cpm_interaction_pass<T>(state, true); }
