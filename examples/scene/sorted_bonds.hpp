@@ -30,6 +30,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 namespace icefrac::scene {
@@ -121,13 +122,24 @@ public:
   /// and torque written to p.force / p.torque (assigned, not added), except the shares of the
   /// cross bonds, which add_cross() adds after the barrier at the end.
   template <class Law> void compute_in_team(Particles<T>& p, T dt, Law&& law) {
-    team_for(std::ptrdiff_t(parts_), [&](std::ptrdiff_t t) { compute_part(p, dt, law, std::size_t(t)); });
+    team_for(std::ptrdiff_t(parts_), [&](std::ptrdiff_t t) {
+      // the shares own a copy of the law: the stores cannot change what it holds (a law's constants)
+      sum_part(p, std::size_t(t), [dt, local = law](const ParticleView<T>& v, const Arrays& a, const std::uint32_t* ks, std::size_t n,
+                                                    Share* out) mutable __attribute__((always_inline)) {
+        scalar_shares(v, a, dt, local, ks, n, out);
+      });
+    });
   }
 
   /// compute_in_team with a law over W bonds at once: the bonds' geometry and laws of a block in
   /// lanes of W live bonds, then the block's sums in the scalar pass's order.
   template <int W, class LaneLaw> void compute_lanes_in_team(Particles<T>& p, T dt, LaneLaw&& law) {
-    team_for(std::ptrdiff_t(parts_), [&](std::ptrdiff_t t) { compute_part_lanes<W>(p, dt, law, std::size_t(t)); });
+    team_for(std::ptrdiff_t(parts_), [&](std::ptrdiff_t t) {
+      sum_part(p, std::size_t(t), [dt, local = law](const ParticleView<T>& v, const Arrays& a, const std::uint32_t* ks, std::size_t n,
+                                                    Share* out) mutable __attribute__((always_inline)) {
+        lane_shares<W>(v, a, dt, local, ks, n, out);
+      });
+    });
   }
 
   /// Adds to f and t the shares of particle q's cross bonds (after compute_in_team's barrier).
@@ -185,62 +197,18 @@ private:
     return {r.force, g.normal.cross(r.force), g.penetration / 2};
   }
 
-  template <class Law> void compute_part(Particles<T>& particles, T dt, const Law& shared_law, std::size_t t) {
-    Law law = shared_law; // a local copy: the stores cannot change what it holds (a law's constants)
-    const ParticleView<T> p(particles);
-    const Arrays a{pair.data(), state.data(), normal.data(), alive.data()};
-    const Pair* const pairs = a.pair;
-    const int lo = cut_[t], hi = cut_[t + 1];
-    for (int q = lo; q < hi; ++q) {
-      p.force[std::size_t(q)].setZero();
-      p.torque[std::size_t(q)].setZero();
-    }
-    // the cross bonds whose j this part owns: their k come first in each such j's sum
-    for (const Incoming& in : incoming_[t]) {
-      const std::size_t k = in.k;
-      const Pair pr = pairs[k];
-      const Share b = bond(p, a, dt, law, k, a.alive[k] ? sphere_normal(p, pr.i, pr.j) : SphereNormal<T>{});
-      p.force[std::size_t(pr.j)] -= b.force;
-      p.torque[std::size_t(pr.j)] += (p.radius[std::size_t(pr.j)] - b.half) * b.c;
-      record_[in.record] = {b.force, (p.radius[std::size_t(pr.i)] - b.half) * b.c};
-    }
-    // this part's own bonds in blocks: the normals of a block, then the rest; particle i's
-    // sums in registers from its j-part, written when its last bond is done
-    const std::size_t begin = first_[t], end = first_[t + 1];
-    int current = -1;
-    Vec3<T> f = Vec3<T>::Zero(), tq = Vec3<T>::Zero();
+  // The shares of bonds ks[0..count) into out[0..count), one bond at a time: the normals of
+  // the block first (short independent chains through a sqrt and a division), then the rest.
+  template <class Law>
+  [[gnu::always_inline]] static void scalar_shares(const ParticleView<T>& p, const Arrays& a, T dt, Law& law,
+                                                   const std::uint32_t* ks, std::size_t count, Share* out) {
     SphereNormal<T> s[block];
-    for (std::size_t b0 = begin; b0 < end; b0 += block) {
-      const std::size_t b1 = std::min(end, b0 + block);
-      for (std::size_t k = b0; k < b1; ++k)
-        if (a.alive[k] && pairs[k].j < hi) s[k - b0] = sphere_normal(p, pairs[k].i, pairs[k].j);
-      for (std::size_t k = b0; k < b1; ++k) {
-        const Pair pr = pairs[k];
-        if (pr.j >= hi) continue; // a cross bond: j's part computes it
-        if (pr.i != current) {
-          if (current >= 0) {
-            p.force[std::size_t(current)] = f;
-            p.torque[std::size_t(current)] = tq;
-          }
-          current = pr.i;
-          f = p.force[std::size_t(current)];
-          tq = p.torque[std::size_t(current)];
-        }
-        const Share b = bond(p, a, dt, law, k, s[k - b0]);
-        p.force[std::size_t(pr.j)] -= b.force;
-        p.torque[std::size_t(pr.j)] += (p.radius[std::size_t(pr.j)] - b.half) * b.c;
-        f += b.force;
-        tq += (p.radius[std::size_t(pr.i)] - b.half) * b.c;
-      }
-    }
-    if (current >= 0) {
-      p.force[std::size_t(current)] = f;
-      p.torque[std::size_t(current)] = tq;
-    }
+    for (std::size_t m = 0; m < count; ++m)
+      if (a.alive[ks[m]]) s[m] = sphere_normal(p, a.pair[ks[m]].i, a.pair[ks[m]].j);
+    for (std::size_t m = 0; m < count; ++m) out[m] = bond(p, a, dt, law, ks[m], s[m]);
   }
 
-  // The shares of bonds ks[0..count) into out[0..count), W live bonds at a time (a dead bond's
-  // share is zero, as bond() gives it).
+  // The same, W live bonds at a time in lanes (a dead bond's share is zero, as bond() gives it).
   template <int W, class LaneLaw>
   [[gnu::always_inline]] static void lane_shares(const ParticleView<T>& p, const Arrays& a, T dt, LaneLaw& law,
                                                  const std::uint32_t* ks, std::size_t count, Share* out) {
@@ -275,8 +243,10 @@ private:
     }
   }
 
-  template <int W, class LaneLaw> void compute_part_lanes(Particles<T>& particles, T dt, const LaneLaw& shared_law, std::size_t t) {
-    LaneLaw law = shared_law; // a local copy, as compute_part's
+  // Part t's step: its particles' bond sums, each bond's share from shares(p, a, ks, count, out)
+  // for a block of bond indices at a time. Particle i's sums are kept in registers from its
+  // j-part on and written when its last bond is done.
+  template <class Shares> void sum_part(Particles<T>& particles, std::size_t t, Shares shares) {
     const ParticleView<T> p(particles);
     const Arrays a{pair.data(), state.data(), normal.data(), alive.data()};
     const Pair* const pairs = a.pair;
@@ -287,12 +257,12 @@ private:
     }
     std::uint32_t ks[block];
     Share share[block];
-    // the cross bonds whose j this part owns, in blocks, in the order compute_part takes them
+    // the cross bonds whose j this part owns: their k come first in each such j's sum
     const std::vector<Incoming>& incoming = incoming_[t];
     for (std::size_t b0 = 0; b0 < incoming.size(); b0 += block) {
       const std::size_t count = std::min(block, incoming.size() - b0);
       for (std::size_t m = 0; m < count; ++m) ks[m] = incoming[b0 + m].k;
-      lane_shares<W>(p, a, dt, law, ks, count, share);
+      shares(p, a, ks, count, share);
       for (std::size_t m = 0; m < count; ++m) {
         const Incoming& in = incoming[b0 + m];
         const Pair pr = pairs[in.k];
@@ -302,7 +272,7 @@ private:
         record_[in.record] = {b.force, (p.radius[std::size_t(pr.i)] - b.half) * b.c};
       }
     }
-    // this part's own bonds, as compute_part sums them
+    // this part's own bonds, a block at a time
     const std::size_t begin = first_[t], end = first_[t + 1];
     int current = -1;
     Vec3<T> f = Vec3<T>::Zero(), tq = Vec3<T>::Zero();
@@ -311,7 +281,7 @@ private:
       std::size_t count = 0;
       for (std::size_t k = b0; k < b1; ++k)
         if (pairs[k].j < hi) ks[count++] = std::uint32_t(k); // a cross bond is j's part's
-      lane_shares<W>(p, a, dt, law, ks, count, share);
+      shares(p, a, ks, count, share);
       for (std::size_t m = 0; m < count; ++m) {
         const Pair pr = pairs[ks[m]];
         if (pr.i != current) {
