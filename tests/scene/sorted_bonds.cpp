@@ -1,6 +1,7 @@
 // SortedBonds sums each particle's bonds in the bond loop, in the order Interactions::sum adds
 // the stored forces: bit-identical to Interactions + sum() for any partition and thread count,
-// with cross bonds between the parts and bonds that end on the way.
+// with cross bonds between the parts and bonds that end on the way; and so is its pass over W
+// bonds at once in SIMD lanes (compute_lanes_in_team) with a lane law that matches the scalar one.
 #include "support.hpp"
 
 #include <scene/integrator.hpp>
@@ -9,7 +10,11 @@
 #include <scene/packing.hpp>
 #include <scene/sorted_bonds.hpp>
 
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
 #include <random>
+#include <utility>
 
 using namespace icefrac;
 using namespace icefrac::scene;
@@ -34,12 +39,39 @@ template <class T> auto spring(T kn, T ks, const int& step) {
   };
 }
 
+// spring() over W bonds at once: the same operations in the same order, lane by lane (LaneVec3
+// does Eigen's), so each lane's bits are spring()'s; inactive lanes leave their bond alone
+template <class T, int W> auto spring_lanes(T kn, T ks, const int& step) {
+  return [=, &step](const std::uint32_t (&k)[W], const LaneMask<T, W>& active, const SphereContactLanes<T, W>& g, Spring<T>* s) {
+    using V = Lanes<T, W>;
+    using L3 = LaneVec3<T, W>;
+    const L3 shear = g.rotate(L3::gather([&](int l) -> const Vec3<T>& { return s[k[l]].shear; })) + g.shear_increment;
+    const V rest([&](auto l) { return s[k[l]].rest; });
+    LaneMask<T, W> ends(false);
+    for (int l = 0; l < W; ++l) {
+      if (active[l]) s[k[l]].shear = shear.lane(l);
+      ends[l] = step == 40 && k[l] % 7 == 3;
+    }
+    SphereForceLanes<T, W> f;
+    f.force = select(ends, L3::zero(), (V(kn) * (g.distance - rest)) * g.normal + V(ks) * shear);
+    f.keep = !ends;
+    return f;
+  };
+}
+
 template <class T> struct Run {
   std::vector<Vec3<T>> x, w;
+  std::size_t ended = 0; // bonds the law ended
 };
 
-// sorted: SortedBonds cut into `parts` parts; else Interactions with its incidence sums
-template <class T> Run<T> run(int threads, bool sorted, int parts) {
+// the same bits (memcmp: -0 against +0 counts)
+template <class T> bool same_bits(const std::vector<Vec3<T>>& a, const std::vector<Vec3<T>>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3<T>)) == 0;
+}
+
+// sorted: SortedBonds cut into `parts` parts, its bonds in lanes of W when W > 0; else
+// Interactions with its incidence sums
+template <class T, int W = 0> Run<T> run(int threads, bool sorted, int parts) {
   set_threads(threads);
   const auto saved = parallel_threshold;
   parallel_threshold = 8; // the parallel paths on this small scene
@@ -62,6 +94,8 @@ template <class T> Run<T> run(int threads, bool sorted, int parts) {
   const T dt = T(2e-7);
   int step = 0;
   const auto law = spring<T>(T(2e5), T(1e5), step);
+  const auto lane_law = spring_lanes<T, std::max(W, 1)>(T(2e5), T(1e5), step);
+  const std::size_t made = sorted ? bonds.size() : list.size();
   for (step = 0; step < 120; ++step) {
     if (step == 60) { // the ended bonds go
       bonds.compact();
@@ -70,7 +104,8 @@ template <class T> Run<T> run(int threads, bool sorted, int parts) {
     if (sorted) bonds.prepare(p.size(), parts);
     else list.prepare(p.size());
     parallel_region(std::ptrdiff_t(p.size()), [&] {
-      if (sorted) bonds.compute_in_team(p, dt, law);
+      if constexpr (W > 0) bonds.template compute_lanes_in_team<W>(p, dt, lane_law);
+      else if (sorted) bonds.compute_in_team(p, dt, law);
       else list.compute_spheres_in_team(p, dt, law);
       team_for(std::ptrdiff_t(p.size()), [&](std::ptrdiff_t qq) {
         const std::size_t q = std::size_t(qq);
@@ -81,7 +116,7 @@ template <class T> Run<T> run(int threads, bool sorted, int parts) {
     });
   }
   parallel_threshold = saved;
-  return {p.position, p.angular_velocity};
+  return {p.position, p.angular_velocity, made - (sorted ? bonds.size() : list.size())};
 }
 } // namespace sorted_bonds_test
 
@@ -96,6 +131,29 @@ TEMPLATE_TEST_CASE("bonds summed in the bond loop give the incidence sums bit fo
       CHECK(r.x == ref.x);
       CHECK(r.w == ref.w);
     }
+}
+
+TEMPLATE_TEST_CASE("bonds computed in SIMD lanes give the scalar bond pass's bits", "[scene][determinism][lanes]", float, double) {
+  using T = TestType;
+  namespace sbt = sorted_bonds_test; // qualified: another file of the unity build has a Run too
+  // the scalar SortedBonds pass gives the reference's bits for every partition and thread count
+  // (the test above), so each lane run is compared with the reference
+  const sbt::Run<T> ref = sbt::run<T>(1, false, 1);
+  REQUIRE(ref.x.size() > 50);
+  REQUIRE(ref.ended > 0); // bonds ended at step 40, dead until the compaction at step 60
+  const auto check = [&](const sbt::Run<T>& r, int w, int threads, int parts) {
+    INFO("W = " << w << ", threads " << threads << ", parts " << parts);
+    CHECK(r.ended == ref.ended);
+    CHECK(sbt::same_bits(r.x, ref.x));
+    CHECK(sbt::same_bits(r.w, ref.w));
+  };
+  // 2 and 4 lanes: the target's vectors (2 doubles, 4 floats in the baseline build) and, in the
+  // other width, deduce_t's other ABI; short groups of a block repeat a bond in inactive lanes
+  for (const auto& [threads, parts] : {std::pair{1, 1}, std::pair{1, 3}, std::pair{2, 3}}) {
+    check(sbt::run<T, 2>(threads, true, parts), 2, threads, parts);
+    check(sbt::run<T, 4>(threads, true, parts), 4, threads, parts);
+  }
+  check(sbt::run<T, 8>(2, true, 2), 8, 2, 2); // fixed_size in the baseline build
 }
 
 TEST_CASE("bonds out of (i, j) order are refused", "[scene]") {
