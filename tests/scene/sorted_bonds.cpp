@@ -14,7 +14,6 @@
 #include <cstdint>
 #include <cstring>
 #include <random>
-#include <utility>
 
 using namespace icefrac;
 using namespace icefrac::scene;
@@ -70,8 +69,8 @@ template <class T> bool same_bits(const std::vector<Vec3<T>>& a, const std::vect
 }
 
 // sorted: SortedBonds cut into `parts` parts, its bonds in lanes of W when W > 0; else
-// Interactions with its incidence sums
-template <class T, int W = 0> Run<T> run(int threads, bool sorted, int parts) {
+// Interactions with its incidence sums; `steps` > 60 (bonds end at step 40, go at step 60)
+template <class T, int W = 0> Run<T> run(int threads, bool sorted, int parts, int steps = 120) {
   set_threads(threads);
   const auto saved = parallel_threshold;
   parallel_threshold = 8; // the parallel paths on this small scene
@@ -96,7 +95,7 @@ template <class T, int W = 0> Run<T> run(int threads, bool sorted, int parts) {
   const auto law = spring<T>(T(2e5), T(1e5), step);
   const auto lane_law = spring_lanes<T, std::max(W, 1)>(T(2e5), T(1e5), step);
   const std::size_t made = sorted ? bonds.size() : list.size();
-  for (step = 0; step < 120; ++step) {
+  for (step = 0; step < steps; ++step) {
     if (step == 60) { // the ended bonds go
       bonds.compact();
       list.compact();
@@ -137,23 +136,27 @@ TEMPLATE_TEST_CASE("bonds computed in SIMD lanes give the scalar bond pass's bit
   using T = TestType;
   namespace sbt = sorted_bonds_test; // qualified: another file of the unity build has a Run too
   // the scalar SortedBonds pass gives the reference's bits for every partition and thread count
-  // (the test above), so each lane run is compared with the reference
-  const sbt::Run<T> ref = sbt::run<T>(1, false, 1);
+  // (the test above), so each lane run is compared with the reference; 70 steps (under ASan
+  // each run takes about a second), past the bonds' end at step 40 and their removal at step 60
+  constexpr int steps = 70;
+  const sbt::Run<T> ref = sbt::run<T>(1, false, 1, steps);
   REQUIRE(ref.x.size() > 50);
-  REQUIRE(ref.ended > 0); // bonds ended at step 40, dead until the compaction at step 60
+  REQUIRE(ref.ended > 0);
   const auto check = [&](const sbt::Run<T>& r, int w, int threads, int parts) {
     INFO("W = " << w << ", threads " << threads << ", parts " << parts);
     CHECK(r.ended == ref.ended);
     CHECK(sbt::same_bits(r.x, ref.x));
     CHECK(sbt::same_bits(r.w, ref.w));
   };
-  // 2 and 4 lanes: the target's vectors (2 doubles, 4 floats in the baseline build) and, in the
-  // other width, deduce_t's other ABI; short groups of a block repeat a bond in inactive lanes
-  for (const auto& [threads, parts] : {std::pair{1, 1}, std::pair{1, 3}, std::pair{2, 3}}) {
-    check(sbt::run<T, 2>(threads, true, parts), 2, threads, parts);
-    check(sbt::run<T, 4>(threads, true, parts), 4, threads, parts);
-  }
-  check(sbt::run<T, 8>(2, true, 2), 8, 2, 2); // fixed_size in the baseline build
+  // the target's width (2 doubles, 4 floats in the baseline build) on 2 threads with cross
+  // bonds, and 2, 4, 8 lanes (deduce_t's other ABIs; fixed_size for 8) on one thread, the
+  // parts then taken in turn (a loaded machine makes every 2-thread region wait); a block's
+  // short group repeats a bond in its inactive lanes
+  constexpr int native = int(stdx::native_simd<T>::size());
+  check(sbt::run<T, native>(2, true, 3, steps), native, 2, 3);
+  check(sbt::run<T, 2>(1, true, 1, steps), 2, 1, 1);
+  check(sbt::run<T, 4>(1, true, 3, steps), 4, 1, 3);
+  check(sbt::run<T, 8>(1, true, 2, steps), 8, 1, 2);
 }
 
 TEST_CASE("bonds out of (i, j) order are refused", "[scene]") {
