@@ -23,7 +23,9 @@ void store(double* p, const V3& v) { p[0] = v[0], p[1] = v[1], p[2] = v[2]; }
 // CpmState <-> the first packed_size slots of a record (icefrac/adapters/pack.hpp's layout)
 constexpr std::size_t cpm_size = packed_size<CpmState<double>>;
 static_assert(cpm_size == Slot::eps_t, "the record's CPM state is the packed CpmState");
-CpmState<double> unpack_state(const double* r) { return unpack<CpmState<double>>(std::span<const double, cpm_size>(r, cpm_size)); }
+// read field by field in pack.hpp's order (kappa, omega, eps_n_pl, eps_t_pl): unpack() is not
+// inlined, and its call is 4 % of a bond-step
+CpmState<double> unpack_state(const double* r) { return {r[0], r[1], r[2], V3(r[3], r[4], r[5])}; }
 void pack_state(double* r, const CpmState<double>& s) { pack(s, std::span<double, cpm_size>(r, cpm_size)); }
 constexpr int ncoeff = 7; // young ks_kn phi_deg cohesion eps0 rel_ductility xi
 } // namespace
@@ -106,48 +108,94 @@ void BondCpm::init_style() {
 
 double BondCpm::equilibrium_distance(int) { return 0.0; } // L0 is per bond (its first-step length)
 
-bool BondCpm::step(int type, int a, int b, double* rec, double* force_a, double* torque_a, double* torque_b, double& e_bond) {
-  double **x = atom->x, **v = atom->v, **w = atom->omega;
-  const double* radius = atom->radius;
-  const double dt = update->dt;
-  // geometry of icefrac-cylinder (examples/scene/interactions.hpp, sphere_contact)
-  const V3 xa = load(x[a]), xb = load(x[b]), wa = load(w[a]), wb = load(w[b]);
-  const V3 d = xb - xa;
+// The atom arrays and constants a sweep reads, loaded once per compute().
+struct BondCpm::Frame {
+  const tagint* tag;
+  double *const *x, *const *v, *const *w;
+  const double* radius;
+  int* num_bond;
+  int** bond_type;
+  tagint** bond_atom;
+  int nlocal;
+  double dt;
+  bool energy;
+};
+
+// The slot of the bond i-j on local atom j, looked up once and then kept in i's record (slots
+// keep their order for the life of a bond, on whichever rank the atoms are).
+inline int BondCpm::partner_slot(const Frame& fr, int i, int j, double* rec) {
+  const int mj = int(rec[Slot::partner]) - 1; // -1: not looked up yet
+  if (unsigned(mj) < unsigned(fr.num_bond[j]) && fr.bond_atom[j][mj] == fr.tag[i]) [[likely]]
+    return mj;
+  return find_partner_slot(fr, i, j, rec);
+}
+
+int BondCpm::find_partner_slot(const Frame& fr, int i, int j, double* rec) {
+  int mj = 0;
+  while (mj < fr.num_bond[j] && fr.bond_atom[j][mj] != fr.tag[i]) ++mj;
+  if (mj == fr.num_bond[j]) fail_one(error, FLERR, "bond_style icefrac/cpm needs both ends to list the bond (newton_bond off)");
+  rec[Slot::partner] = mj + 1;
+  return mj;
+}
+
+// One step of the bond between slot m of local atom i and its partner j (local or ghost), in the
+// tag order of its ends (a = lower tag), from exact copies of both spheres, so that the ranks
+// holding either end compute the same bits. Writes i's record and, when j is local, j's.
+// Returns whether the bond broke (its slots now carry type 0).
+template <bool Energy> [[gnu::always_inline]] inline bool BondCpm::advance(const Frame& fr, int i, int m, int j, double* rec) {
+  const bool i_low = fr.tag[i] < fr.tag[j];
+  const int a = i_low ? i : j, b = i_low ? j : i;
+  // geometry of icefrac-cylinder, in its operations (examples/scene/interactions.hpp, sphere_contact)
+  const V3 xa = load(fr.x[a]), wa = load(fr.w[a]), wb = load(fr.w[b]);
+  const V3 d = load(fr.x[b]) - xa;
   const double dist = d.norm();
-  const V3 n = d / dist;
-  const double ra = radius[a], rb = radius[b];
-  const double penetration = ra + rb - dist;
-  const V3 point = xa + (ra - penetration / 2) * n;
-  const V3 rel = (load(v[b]) - load(v[a])) * ((ra + rb) / dist) - wb.cross(rb * n) - wa.cross(ra * n);
-  const V3 shear_increment = (rel - n.dot(rel) * n) * dt;
+  const double inverse = 1 / dist;
+  const V3 n = d * inverse;
+  const double ra = fr.radius[a], rb = fr.radius[b];
+  const double half = (ra + rb - dist) / 2; // half the penetration
+  const V3 rel = (load(fr.v[b]) - load(fr.v[a])) * ((ra + rb) * inverse) - wb.cross(rb * n) - wa.cross(ra * n);
+  const V3 shear_increment = (rel - n.dot(rel) * n) * fr.dt;
   if (rec[Slot::length] == 0) { // the bond's first step: L0 = this distance, a virgin state
-    std::fill_n(rec, Slot::size, 0.0);
+    std::fill_n(rec, Slot::bond_values, 0.0);
     rec[Slot::length] = dist;
   }
   // carry the shear strain into this step's plane (normal rotation, then mean twist), add the increment
   const double inv_length = 1 / rec[Slot::length];
-  const V3 eps_t = carry_shear_strain(load(rec + Slot::eps_t), load(rec + Slot::normal), n, 0.5 * dt * n.dot(wa + wb),
+  const V3 eps_t = carry_shear_strain(load(rec + Slot::eps_t), load(rec + Slot::normal), n, 0.5 * fr.dt * n.dot(wa + wb),
                                       V3(shear_increment * inv_length));
   const double eps_n = (dist - rec[Slot::length]) * inv_length;
   store(rec + Slot::normal, n);
-  const CpmBond<double>& law = *law_[std::size_t(type)];
+  const CpmBond<double>& law = *law_[std::size_t(fr.bond_type[i][m])];
   const CpmResult<double> r = law.update(unpack_state(rec), eps_n, eps_t);
   V3 f = V3::Zero();
-  e_bond = 0;
+  double e_bond = 0;
   const bool broken = r.status == Status::ok && r.broken;
   if (r.status == Status::ok && !broken) {
     pack_state(rec, r.state);
     store(rec + Slot::eps_t, eps_t);
     const double rmin = std::min(ra, rb);
     const double area = std::numbers::pi * rmin * rmin;
-    f = area * (r.sigma_n * n + r.sigma_t);
-    if (eflag_either) e_bond = law.elastic_energy_density(r, eps_n) * area * rec[Slot::length];
+    f = area * (r.sigma_n * n + r.sigma_t); // on a, at the contact point
+    if (Energy && fr.energy) e_bond = law.elastic_energy_density(r, eps_n) * area * rec[Slot::length];
   } else if (broken) {
     rec[Slot::omega] = 1; // the record says why the slot carries type 0
+    fr.bond_type[i][m] = 0;
   }
-  store(force_a, f);
-  store(torque_a, (point - xa).cross(f));
-  store(torque_b, (point - xb).cross(-f));
+  // the arms from the centres to the contact point lie along n: torque = arm (n x F) on both
+  const V3 c = n.cross(f);
+  const V3 ta = (ra - half) * c, tb = (rb - half) * c;
+  store(rec + Slot::force, i_low ? f : V3(-f));
+  store(rec + Slot::torque, i_low ? ta : tb);
+  rec[Slot::energy] = e_bond;
+  if (j >= fr.nlocal) return broken;
+  // the other end's copy, on this rank
+  const int mj = partner_slot(fr, i, j, rec);
+  double* other = state_->slot(j, mj);
+  std::memcpy(other, rec, sizeof(double) * Slot::bond_values);
+  store(other + Slot::force, i_low ? V3(-f) : f);
+  store(other + Slot::torque, i_low ? tb : ta);
+  other[Slot::energy] = e_bond;
+  if (broken) fr.bond_type[j][mj] = 0;
   return broken;
 }
 
@@ -172,68 +220,54 @@ void BondCpm::tally(int i, int j, const double* rec) {
   }
 }
 
+// One pass over the atoms. A bond is advanced at the first visit to one of its local ends (both
+// records written), so a slot whose partner is a local atom already passed holds this step's
+// record. Each atom adds its own slots in slot order: the same sum on any number of ranks.
+// Fresh: advance the bonds (else replay the records); Tally: energy and virial; Periodic: take
+// the partner's image closest to i.
+template <bool Fresh, bool Tally, bool Periodic> [[gnu::flatten]] void BondCpm::sweep(const Frame& fr) {
+  double **f = atom->f, **torque = atom->torque;
+  for (int i = 0; i < fr.nlocal; ++i) {
+    V3 fi = load(f[i]), ti = load(torque[i]);
+    const int* type = fr.bond_type[i];
+    const tagint* partner = fr.bond_atom[i];
+    const int slots = fr.num_bond[i];
+    for (int m = 0; m < slots; ++m) {
+      if (type[m] <= 0) continue;
+      double* rec = state_->slot(i, m);
+      int j = -1;
+      if constexpr (Fresh || Tally) {
+        j = atom->map(partner[m]);
+        if (j < 0) fail_one(error, FLERR, "bond_style icefrac/cpm: a bond partner is missing (increase comm_modify cutoff)");
+        if constexpr (Periodic) j = domain->closest_image(i, j); // without periodic images the map's atom is the only copy
+      }
+      if constexpr (Fresh)
+        if (j > i && advance<Tally>(fr, i, m, j, rec)) continue; // broke now: no force
+      fi += load(rec + Slot::force);
+      ti += load(rec + Slot::torque);
+      if constexpr (Tally) tally(i, j, rec);
+    }
+    store(f[i], fi);
+    store(torque[i], ti);
+  }
+}
+
 void BondCpm::compute(int eflag, int vflag) {
   ev_init(eflag, vflag);
-  const int nlocal = atom->nlocal;
-  const tagint* tag = atom->tag;
-  int* num_bond = atom->num_bond;
-  int** bond_type = atom->bond_type;
-  tagint** bond_atom = atom->bond_atom;
+  const Frame fr{atom->tag,       atom->x,         atom->v,      atom->omega, atom->radius, atom->num_bond,
+                 atom->bond_type, atom->bond_atom, atom->nlocal, update->dt,  eflag_either != 0};
+  // every bond advances once per step; a second call at the same step (setup after a run, after
+  // read_restart) adds the stored forces again
+  const bool fresh = state_->last_step != update->ntimestep;
   const bool periodic = domain->xperiodic || domain->yperiodic || domain->zperiodic;
-  const auto partner = [&](int i, int m) {
-    const int j = atom->map(bond_atom[i][m]);
-    if (j < 0) fail_one(error, FLERR, "bond_style icefrac/cpm: a bond partner is missing (increase comm_modify cutoff)");
-    return periodic ? domain->closest_image(i, j) : j; // without periodic images the map's atom is the only copy
-  };
-  // 1. advance every bond once per step, in the tag order of its ends; a second call at the same
-  //    step (setup after a run, after read_restart) keeps the stored forces
-  if (state_->last_step != update->ntimestep) {
-    for (int i = 0; i < nlocal; ++i) {
-      for (int m = 0; m < num_bond[i]; ++m) {
-        if (bond_type[i][m] <= 0) continue;
-        const int j = partner(i, m);
-        if (j < nlocal && tag[j] < tag[i]) continue; // done from j's side
-        double* rec = state_->slot(i, m);
-        const bool i_low = tag[i] < tag[j];
-        double fa[3], ta[3], tb[3], e;
-        const bool broken = step(bond_type[i][m], i_low ? i : j, i_low ? j : i, rec, fa, ta, tb, e);
-        const double sign = i_low ? 1 : -1;
-        for (int k = 0; k < 3; ++k) {
-          rec[Slot::force + k] = sign * fa[k];
-          rec[Slot::torque + k] = i_low ? ta[k] : tb[k];
-        }
-        rec[Slot::energy] = e;
-        if (broken) bond_type[i][m] = 0;
-        if (j < nlocal) { // the other end's copy, on this rank
-          int mj = 0;
-          while (mj < num_bond[j] && bond_atom[j][mj] != tag[i]) ++mj;
-          if (mj == num_bond[j]) fail_one(error, FLERR, "bond_style icefrac/cpm needs both ends to list the bond (newton_bond off)");
-          double* other = state_->slot(j, mj);
-          std::memcpy(other, rec, sizeof(double) * Slot::bond_values);
-          for (int k = 0; k < 3; ++k) {
-            other[Slot::force + k] = -rec[Slot::force + k];
-            other[Slot::torque + k] = i_low ? tb[k] : ta[k];
-          }
-          other[Slot::energy] = e;
-          if (broken) bond_type[j][mj] = 0;
-        }
-      }
-    }
-    state_->last_step = update->ntimestep;
+  if (periodic) {
+    if (fresh) evflag ? sweep<true, true, true>(fr) : sweep<true, false, true>(fr);
+    else evflag ? sweep<false, true, true>(fr) : sweep<false, false, true>(fr);
+  } else {
+    if (fresh) evflag ? sweep<true, true, false>(fr) : sweep<true, false, false>(fr);
+    else evflag ? sweep<false, true, false>(fr) : sweep<false, false, false>(fr);
   }
-  // 2. each atom sums its own bonds in slot order: the same sum on any number of ranks
-  double **f = atom->f, **torque = atom->torque;
-  for (int i = 0; i < nlocal; ++i) {
-    for (int m = 0; m < num_bond[i]; ++m) {
-      if (bond_type[i][m] <= 0) continue;
-      const double* rec = state_->slot(i, m);
-      for (int k = 0; k < 3; ++k) {
-        f[i][k] += rec[Slot::force + k];
-        torque[i][k] += rec[Slot::torque + k];
-      }
-      if (evflag) tally(i, partner(i, m), rec);
-    }
-  }
+  state_->last_step = update->ntimestep;
 }
 
 // The normal force of the bond i-j at distance sqrt(rsq) with its stored damage and no shear

@@ -35,8 +35,12 @@ public:
 
 private:
   void allocate();
-  /// One bond step: a = lower tag, b = higher; rec is the slot record; returns whether it broke.
-  bool step(int type, int a, int b, double* rec, double* force_a, double* torque_a, double* torque_b, double& energy);
+  struct Frame;
+  template <bool Fresh, bool Tally, bool Periodic> void sweep(const Frame& fr);
+  /// One step of the bond in slot m of local atom i, whose partner is j; rec is i's record.
+  template <bool Energy> bool advance(const Frame& fr, int i, int m, int j, double* rec);
+  int partner_slot(const Frame& fr, int i, int j, double* rec);
+  [[gnu::noinline, gnu::cold]] int find_partner_slot(const Frame& fr, int i, int j, double* rec);
   void tally(int i, int j, const double* rec);
 
   CpmLawOptions<double> options_{};

@@ -59,7 +59,7 @@ void FixCpmState::unpack_restart(int nlocal, int nth) {
   int m = 0; // skip the records of the fixes before this one
   for (int k = 0; k < nth; ++k) m += static_cast<int>(extra[nlocal][m]);
   if (static_cast<int>(extra[nlocal][m]) != per_atom() + 1)
-    fail_one(error, FLERR, "fix icefrac/cpm/state: the restart file holds another number of bond slots per atom");
+    fail_one(error, FLERR, "fix icefrac/cpm/state: the restart file holds another number of bond slots per atom or another record size");
   std::memcpy(values_[nlocal], &extra[nlocal][m + 1], sizeof(double) * std::size_t(per_atom()));
 }
 

@@ -21,7 +21,8 @@ struct Slot {
   static constexpr int force = 13;  // force on THIS atom at the last computed step [N] (3)
   static constexpr int torque = 16; // torque on THIS atom [N m] (3)
   static constexpr int energy = 19; // elastic energy of the bond [J]
-  static constexpr int size = 20;
+  static constexpr int partner = 20; // 1 + the bond's slot on the other atom (0: not looked up yet)
+  static constexpr int size = 21;
   static constexpr int bond_values = 13; // [0, length]: what both ends share
 };
 
