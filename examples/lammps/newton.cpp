@@ -63,18 +63,25 @@ private:
   int blocked_bit_ = 0;
 };
 
-// fix ID all icefrac/peak v_VALUE v_AT: the largest VALUE over all steps, AT at that step, the step.
-// The variables are evaluated on every step, as icefrac-cylinder takes its peak.
+// fix ID all icefrac/peak v_VALUE v_AT [every N]: the largest VALUE over the steps it samples,
+// AT at that step, the step. The variables are evaluated on every step by default, as
+// icefrac-cylinder takes its peak; every N samples each N-th step (and the setup), which saves the
+// collectives the variables need on the other steps (a peak resolved to N steps).
 class FixPeak : public Fix {
 public:
   FixPeak(LAMMPS* instance, int narg, char** arg) : Fix(instance, narg, arg) {
-    if (narg != 5) fail_all(error, FLERR, "fix icefrac/peak: fix ID group icefrac/peak v_VALUE v_AT");
+    if (narg != 5 && narg != 7) fail_all(error, FLERR, "fix icefrac/peak: fix ID group icefrac/peak v_VALUE v_AT [every N]");
     for (int k = 0; k < 2; ++k) {
       const std::string a = arg[3 + k];
       if (a.rfind("v_", 0) != 0) fail_all(error, FLERR, "fix icefrac/peak: expected a v_name, got '" + a + "'");
       names_[k] = a.substr(2);
     }
     nevery = 1;
+    if (narg == 7) {
+      if (std::string(arg[5]) != "every") fail_all(error, FLERR, std::string("fix icefrac/peak: expected 'every', got '") + arg[5] + "'");
+      nevery = utils::inumeric(FLERR, arg[6], false, instance);
+      if (nevery < 1) fail_all(error, FLERR, "fix icefrac/peak: every " + std::string(arg[6]) + " is not a step count >= 1");
+    }
     vector_flag = 1;
     size_vector = 3;
     global_freq = 1;
@@ -94,7 +101,7 @@ public:
     modify->clearstep_compute();
     const double value = input->variable->compute_equal(ivar_[0]);
     const double at = input->variable->compute_equal(ivar_[1]);
-    modify->addstep_compute(update->ntimestep + 1);
+    modify->addstep_compute((update->ntimestep / nevery + 1) * nevery);
     if (!seen_ || value > peak_[0]) {
       seen_ = true;
       peak_[0] = value;

@@ -1,8 +1,9 @@
 // icefrac-lammps-specimen: writes a LAMMPS data file (atom_style hybrid sphere bond) and an
 // include file of the scene's variables and end groups, for the decks of this folder.
 //   icefrac-lammps-specimen bar NX NY NZ RADIUS RATE OUT       sc lattice, nearest-neighbour bonds
-//   icefrac-lammps-specimen packing FILE RADIUS RATE OUT        'x y z r' lines (icefrac-cylinder
-//                                                               --export-packing), bonds as the driver
+//   icefrac-lammps-specimen packing FILE RADIUS RATE OUT [zorder]   'x y z r' lines (icefrac-cylinder
+//                                                               --export-packing), bonds as the driver;
+//                                                               zorder: atom ids along a Z-order curve
 // Both load along z by their end particles as icefrac-cylinder's "ends" loading does: ends within
 // 2.2 r of either face, a linear initial velocity profile, dt = 0.8 x the P-wave time step.
 // RADIUS [m] sets the element density (seed 002 eq 9), RATE [1/s] the strain rate.
@@ -11,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -68,14 +70,71 @@ std::vector<Sphere> read_packing(const std::string& file) {
   return s;
 }
 
-// icefrac-cylinder's bonds: every pair closer than 1.5 (r_i + r_j) (Yade's interaction factor)
+// The spheres along a Z-order (Morton) curve of cells of 2 r_max: spheres close in space get
+// close ids, so LAMMPS, which keeps its atoms in read order here, finds a bond's two records
+// close in memory. Ties keep the file's order.
+void z_order(std::vector<Sphere>& s) {
+  double rmax = 0;
+  V3 lo = V3::Constant(std::numeric_limits<double>::max());
+  for (const auto& q : s) rmax = std::max(rmax, q.r), lo = lo.cwiseMin(q.x);
+  const auto spread = [](std::uint64_t v) { // the low 21 bits of v, two zero bits between each
+    v &= 0x1fffff;
+    v = (v | v << 32) & 0x1f00000000ffffULL;
+    v = (v | v << 16) & 0x1f0000ff0000ffULL;
+    v = (v | v << 8) & 0x100f00f00f00f00fULL;
+    v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+    v = (v | v << 2) & 0x1249249249249249ULL;
+    return v;
+  };
+  std::vector<std::pair<std::uint64_t, std::size_t>> key(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    std::uint64_t code = 0;
+    for (int a = 0; a < 3; ++a) code |= spread(std::uint64_t((s[i].x[a] - lo[a]) / (2 * rmax))) << a;
+    key[i] = {code, i};
+  }
+  std::sort(key.begin(), key.end());
+  std::vector<Sphere> sorted;
+  sorted.reserve(s.size());
+  for (const auto& k : key) sorted.push_back(s[k.second]);
+  s = std::move(sorted);
+}
+
+// icefrac-cylinder's bonds: every pair closer than 1.5 (r_i + r_j) (Yade's interaction factor),
+// in ascending (i, j), found through a grid of cells no smaller than the longest reach
 std::vector<Bond> packing_bonds(const std::vector<Sphere>& s, double factor) {
+  double rmax = 0;
+  V3 lo = V3::Constant(std::numeric_limits<double>::max());
+  for (const auto& q : s) rmax = std::max(rmax, q.r), lo = lo.cwiseMin(q.x);
+  const double cell = 2 * factor * rmax;
+  long n[3] = {1, 1, 1};
+  for (const auto& q : s)
+    for (int a = 0; a < 3; ++a) n[a] = std::max(n[a], long((q.x[a] - lo[a]) / cell) + 1);
+  const auto cell_of = [&](const V3& x, int a) { return long((x[a] - lo[a]) / cell); };
+  const auto index = [&](long cx, long cy, long cz) { return std::size_t((cz * n[1] + cy) * n[0] + cx); };
+  // spheres by cell (counting sort): cell c holds order[start[c], start[c + 1])
+  std::vector<std::size_t> start(std::size_t(n[0] * n[1] * n[2]) + 1, 0), order(s.size());
+  for (const auto& q : s) ++start[index(cell_of(q.x, 0), cell_of(q.x, 1), cell_of(q.x, 2)) + 1];
+  for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+  for (std::size_t i = 0; i < s.size(); ++i) order[fill[index(cell_of(s[i].x, 0), cell_of(s[i].x, 1), cell_of(s[i].x, 2))]++] = i;
   std::vector<Bond> b;
-  for (std::size_t i = 0; i < s.size(); ++i)
-    for (std::size_t j = i + 1; j < s.size(); ++j) {
-      const double reach = factor * (s[i].r + s[j].r);
-      if ((s[j].x - s[i].x).squaredNorm() < reach * reach) b.push_back({int(i), int(j)});
-    }
+  std::vector<int> near;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    near.clear();
+    const long c[3] = {cell_of(s[i].x, 0), cell_of(s[i].x, 1), cell_of(s[i].x, 2)};
+    for (long z = std::max(0L, c[2] - 1); z <= std::min(n[2] - 1, c[2] + 1); ++z)
+      for (long y = std::max(0L, c[1] - 1); y <= std::min(n[1] - 1, c[1] + 1); ++y)
+        for (long x = std::max(0L, c[0] - 1); x <= std::min(n[0] - 1, c[0] + 1); ++x) {
+          const std::size_t k = index(x, y, z);
+          for (std::size_t o = start[k]; o < start[k + 1]; ++o) {
+            const std::size_t j = order[o];
+            const double reach = factor * (s[i].r + s[j].r);
+            if (j > i && (s[j].x - s[i].x).squaredNorm() < reach * reach) near.push_back(int(j));
+          }
+        }
+    std::sort(near.begin(), near.end());
+    for (int j : near) b.push_back({int(i), j});
+  }
   return b;
 }
 
@@ -164,11 +223,15 @@ int main(int argc, char** argv) {
     write(argv[7], s, b, icefrac::grinevich_element_density(r), rate, young, extra);
     return 0;
   }
-  if (mode == "packing" && argc == 6) {
-    const auto s = read_packing(argv[2]);
+  if (mode == "packing" && (argc == 6 || argc == 7)) {
+    auto s = read_packing(argv[2]);
+    if (argc == 7) {
+      if (std::string(argv[6]) != "zorder") fail(std::string("packing: expected 'zorder' after OUT, got '") + argv[6] + "'");
+      z_order(s);
+    }
     const double r = number(argv[3], "RADIUS"), rate = number(argv[4], "RATE");
     write(argv[5], s, packing_bonds(s, 1.5), icefrac::grinevich_element_density(r), rate, young, "");
     return 0;
   }
-  fail("usage: icefrac-lammps-specimen bar NX NY NZ RADIUS RATE OUT | packing FILE RADIUS RATE OUT");
+  fail("usage: icefrac-lammps-specimen bar NX NY NZ RADIUS RATE OUT | packing FILE RADIUS RATE OUT [zorder]");
 }
