@@ -4,7 +4,7 @@
 # element radius, atoms numbered along a Z-order curve. bench.in for STEPS steps with the peak
 # sampled every PEAK_EVERY steps; the 1-rank run pinned to core 1. Prints each run's loop time,
 # the speed-up, LAMMPS' memory per rank, and checks that the thermo lines of the two runs are
-# identical. Examples/lammps/README.md, "Scaling", has the figures of this machine.
+# identical. examples/lammps/README.md, "Scaling", has the figures of this machine.
 #   bench/lammps_scaling.sh [BUILD_DIR] [RADIUS] [STEPS] [ROUNDS]   (default build/release 4e-4 200 2)
 #   OUT=dir (default out/lammps-scaling), PEAK_EVERY=N (default 10)
 # RADIUS 4e-4 gives 293384 spheres and 1942351 bonds (about 1 GB on 1 rank); the time per step
