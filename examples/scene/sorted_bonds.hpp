@@ -88,16 +88,22 @@ public:
     check::require(size() < (std::size_t(1) << 31), "bonds", double(size()), "[0, 2^31)");
     n_particles_ = n_particles;
     parts_ = parts;
-    // part t owns particles [cut_[t], cut_[t + 1]) and the bonds whose i it owns, from first_[t]
+    // part t owns particles [cut_[t], cut_[t + 1]) and the bonds whose i it owns, from first_[t].
+    // It computes the bonds whose j it owns (its own but the cross ones, and the cross bonds
+    // that end in it), so the cuts divide the bonds counted by j evenly: cut by i, the last
+    // part would also take every cross bond (2 % of a hyperboloid's bonds for each of 2 parts).
+    std::vector<std::size_t> below(n_particles + 1, 0); // below[q]: bonds whose j < q
+    for (const Pair& pr : pair) ++below[std::size_t(pr.j) + 1];
+    for (std::size_t q = 0; q < n_particles; ++q) below[q + 1] += below[q];
     cut_.assign(std::size_t(parts) + 1, int(n_particles));
     cut_[0] = 0;
     first_.assign(std::size_t(parts) + 1, size());
     first_[0] = 0;
     for (std::size_t t = 1; t < std::size_t(parts); ++t) {
-      std::size_t k = std::max(first_[t - 1], size() * t / std::size_t(parts));
-      while (k > 0 && k < size() && pair[k].i == pair[k - 1].i) ++k; // a particle's bonds stay together
-      cut_[t] = k < size() ? pair[k].i : int(n_particles);
-      first_[t] = k;
+      const auto q = std::lower_bound(below.begin(), below.end(), size() * t / std::size_t(parts)) - below.begin();
+      cut_[t] = std::max(cut_[t - 1], int(std::min<std::ptrdiff_t>(q, std::ptrdiff_t(n_particles))));
+      first_[t] = std::size_t(std::lower_bound(pair.begin(), pair.end(), cut_[t], [](const Pair& pr, int i) { return pr.i < i; }) -
+                              pair.begin());
     }
     // cross bonds, in ascending k: computed by j's part, their share on i left in a record
     incoming_.assign(std::size_t(parts), {});
