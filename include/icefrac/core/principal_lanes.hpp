@@ -1,0 +1,199 @@
+#pragma once
+// principal() (core/invariants.hpp) over SIMD lanes, bit for bit: the closed form with
+// deflation, its directions and its sort, with Eigen's own operation order for the sums it
+// takes over 3-vectors (dot products, squared norms, the rows of 3x3 products). A lane whose
+// tensor would take one of principal()'s rare branches (a deviator that is not traceless after
+// subtracting the mean, below the smallest normal number, hydrostatic, or a pair of entries
+// that needs rescaling) is reported as not resolved; its outputs are then meaningless. The
+// sums' order is Eigen's with 16-byte vectors (SSE2, the release build); for other vector
+// widths it is not known here and no lane is resolved (principal_lanes_exact).
+#include "icefrac/core/invariants.hpp"
+
+#include <experimental/simd>
+
+#include <cmath>
+#include <limits>
+
+namespace icefrac::detail {
+
+namespace stdx = std::experimental;
+
+/// Eigen's summation orders are the ones below: 16-byte packets, no wider.
+#if defined(EIGEN_VECTORIZE_SSE2) && !defined(EIGEN_VECTORIZE_AVX) && !defined(EIGEN_DONT_VECTORIZE)
+inline constexpr bool principal_lanes_exact = true;
+#else
+inline constexpr bool principal_lanes_exact = false;
+#endif
+
+/// x0 + x1 + x2 as Eigen sums a 3-vector (dot, squaredNorm, sum): one packet of 2 doubles and
+/// the last term; floats (4 to a packet) from the right.
+template <class E, class V> [[gnu::always_inline]] inline V eigen_sum3(const V& x0, const V& x1, const V& x2) noexcept {
+  if constexpr (sizeof(E) == 8) return (x0 + x1) + x2;
+  else return x0 + (x1 + x2);
+}
+/// Row `row` of a 3x3 product (matrix times vector or matrix): rows 0 and 1 of a double
+/// product are one packet accumulated term by term, row 2 is a reduction from the right.
+template <class E, class V> [[gnu::always_inline]] inline V eigen_row3(int row, const V& x0, const V& x1, const V& x2) noexcept {
+  if constexpr (sizeof(E) == 8)
+    if (row < 2) return (x0 + x1) + x2;
+  return x0 + (x1 + x2);
+}
+/// The sum of 6 terms as Eigen reduces a 6-vector (Sym6 dot, squaredNorm, sum).
+template <class E, class V> [[gnu::always_inline]] inline V eigen_sum6(const V (&x)[6]) noexcept {
+  if constexpr (sizeof(E) == 8) return (x[0] + (x[2] + x[4])) + (x[1] + (x[3] + x[5]));
+  else return ((x[0] + x[2]) + (x[1] + x[3])) + (x[4] + x[5]);
+}
+
+/// Principal values (sorted, values[0] the largest) and directions, dirs[i][a] component i of
+/// direction a, as principal() returns them.
+template <class V> struct PrincipalLanes {
+  V values[3];
+  V dirs[3][3];
+};
+
+template <class V> [[gnu::always_inline]] inline void cross_lanes(const V (&a)[3], const V (&b)[3], V (&c)[3]) noexcept {
+  c[0] = a[1] * b[2] - a[2] * b[1];
+  c[1] = a[2] * b[0] - a[0] * b[2];
+  c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/// principal(m) in every lane; the mask of the lanes that took its main branch.
+template <class V> typename V::mask_type principal_lanes(const V (&m)[6], PrincipalLanes<V>& out) noexcept {
+  using T = typename V::value_type;
+  using Mask = typename V::mask_type;
+  auto sum3 = [](const V& x0, const V& x1, const V& x2) { return eigen_sum3<T>(x0, x1, x2); };
+  auto sel = [](const Mask& c, const V& a, const V& b) {
+    V r = b;
+    stdx::where(c, r) = a;
+    return r;
+  };
+  const V p = (m[0] + m[1] + m[2]) / V(T(3));
+  V s[6] = {m[0] - p, m[1] - p, m[2] - p, m[3], m[4], m[5]};
+  V scale = stdx::abs(s[0]);
+  for (int k = 1; k < 6; ++k) scale = stdx::max(scale, stdx::abs(s[k]));
+  Mask ok = !(stdx::abs(s[0] + s[1] + s[2]) > V(T(0.5)) * scale) && scale >= V(std::numeric_limits<T>::min());
+  const V inv_scale = V(T(1)) / stdx::max(scale, V(std::numeric_limits<T>::min()));
+  for (int k = 0; k < 6; ++k) s[k] *= inv_scale;
+  const V j2 = j2_of<V, T>(s), j3 = j3_of<V, T>(s);
+  ok = ok && j2 > V(T(0));
+  const Mask iso_min = j3 <= V(T(0));
+  const auto roots = trig_roots<V, T>(sel(j2 > V(T(0)), j2, V(T(1))), j3);
+  const V lam_iso = sel(iso_min, -roots.mu, roots.mu);
+
+  const V r2 = V(inv_sqrt2<T>);
+  const V A[3][3] = {{s[0], r2 * s[5], r2 * s[4]}, {r2 * s[5], s[1], r2 * s[3]}, {r2 * s[4], r2 * s[3], s[2]}};
+  const V M[3][3] = {{A[0][0] - lam_iso, A[0][1], A[0][2]}, {A[1][0], A[1][1] - lam_iso, A[1][2]}, {A[2][0], A[2][1], A[2][2] - lam_iso}};
+  V c01[3], c02[3], c12[3];
+  cross_lanes(M[0], M[1], c01);
+  cross_lanes(M[0], M[2], c02);
+  cross_lanes(M[1], M[2], c12);
+  const V n01 = sum3(c01[0] * c01[0], c01[1] * c01[1], c01[2] * c01[2]);
+  const V n02 = sum3(c02[0] * c02[0], c02[1] * c02[1], c02[2] * c02[2]);
+  const V n12 = sum3(c12[0] * c12[0], c12[1] * c12[1], c12[2] * c12[2]);
+  const Mask take01 = n01 >= n02 && n01 >= n12, take02 = !(n01 >= n02) && n02 >= n12;
+  V v[3];
+  for (int i = 0; i < 3; ++i) v[i] = sel(take01, c01[i], sel(take02, c02[i], c12[i]));
+  { // normalize(): divided by the root of the squared norm when it is positive
+    const V z = sum3(v[0] * v[0], v[1] * v[1], v[2] * v[2]);
+    ok = ok && z > V(T(0));
+    const V root = stdx::sqrt(sel(z > V(T(0)), z, V(T(1))));
+    for (int i = 0; i < 3; ++i) v[i] = v[i] / root;
+  }
+  // the axis least aligned with v, as a unit vector
+  const V a0 = stdx::abs(v[0]), a1 = stdx::abs(v[1]), a2 = stdx::abs(v[2]);
+  const Mask k1 = a1 < a0;
+  const Mask k2 = a2 < sel(k1, a1, a0);
+  const V zero(T(0)), one(T(1));
+  const V e[3] = {sel(!k1 && !k2, one, zero), sel(k1 && !k2, one, zero), sel(k2, one, zero)};
+  V u[3], w[3];
+  cross_lanes(v, e, u);
+  {
+    const V z = sum3(u[0] * u[0], u[1] * u[1], u[2] * u[2]);
+    ok = ok && z > V(T(0));
+    const V root = stdx::sqrt(sel(z > V(T(0)), z, V(T(1))));
+    for (int i = 0; i < 3; ++i) u[i] = u[i] / root;
+  }
+  cross_lanes(v, u, w);
+  V Au[3], Aw[3];
+  for (int i = 0; i < 3; ++i) {
+    Au[i] = eigen_row3<T>(i, A[i][0] * u[0], A[i][1] * u[1], A[i][2] * u[2]);
+    Aw[i] = eigen_row3<T>(i, A[i][0] * w[0], A[i][1] * w[1], A[i][2] * w[2]);
+  }
+  const V b00 = sum3(u[0] * Au[0], u[1] * Au[1], u[2] * Au[2]);
+  const V b11 = sum3(w[0] * Aw[0], w[1] * Aw[1], w[2] * Aw[2]);
+  const V b01 = sum3(u[0] * Aw[0], u[1] * Aw[1], u[2] * Aw[2]);
+  const V mean = (b00 + b11) / V(T(2)), hd = (b00 - b11) / V(T(2));
+  // principal() rescales a pair below sqrt(min): such lanes are not resolved here
+  ok = ok && stdx::max(stdx::abs(hd), stdx::abs(b01)) >= V(std::sqrt(std::numeric_limits<T>::min()));
+  const V r = stdx::sqrt(hd * hd + b01 * b01);
+  V val[3] = {mean + r, mean - r, lam_iso};
+  const Mask hd_pos = hd >= V(T(0));
+  V cu = sel(hd_pos, hd + r, b01), cw = sel(hd_pos, b01, r - hd);
+  const V len = stdx::sqrt(cu * cu + cw * cw);
+  ok = ok && len > V(T(0));
+  cu = cu / len;
+  cw = cw / len;
+  V d[3][3]; // d[i][a]: component i of column a
+  for (int i = 0; i < 3; ++i) {
+    d[i][0] = cu * u[i] + cw * w[i];
+    d[i][1] = -cw * u[i] + cu * w[i];
+    d[i][2] = v[i];
+  }
+  { // the isolated value is sigma_1 where J3 > 0: rotate it to the front
+    const Mask rot = !iso_min;
+    const V t0 = val[0], t1 = val[1], t2 = val[2];
+    val[0] = sel(rot, t2, t0);
+    val[1] = sel(rot, t0, t1);
+    val[2] = sel(rot, t1, t2);
+    for (int i = 0; i < 3; ++i) {
+      const V x0 = d[i][0], x1 = d[i][1], x2 = d[i][2];
+      d[i][0] = sel(rot, x2, x0);
+      d[i][1] = sel(rot, x0, x1);
+      d[i][2] = sel(rot, x1, x2);
+    }
+  }
+  auto swap_cols = [&](int a, int b) { // sort3_descending's swap where val[a] < val[b]
+    const Mask c = val[a] < val[b];
+    const V x = val[a];
+    stdx::where(c, val[a]) = val[b];
+    stdx::where(c, val[b]) = x;
+    for (int i = 0; i < 3; ++i) {
+      const V y = d[i][a];
+      stdx::where(c, d[i][a]) = d[i][b];
+      stdx::where(c, d[i][b]) = y;
+    }
+  };
+  swap_cols(0, 1);
+  swap_cols(1, 2);
+  swap_cols(0, 1);
+  for (int a = 0; a < 3; ++a) out.values[a] = val[a] * scale + p;
+  for (int i = 0; i < 3; ++i) {
+    out.dirs[i][0] = d[i][0];
+    out.dirs[i][1] = d[i][1];
+  }
+  const V c0[3] = {d[0][0], d[1][0], d[2][0]}, c1[3] = {d[0][1], d[1][1], d[2][1]};
+  V c2[3];
+  cross_lanes(c0, c1, c2); // a proper rotation
+  for (int i = 0; i < 3; ++i) out.dirs[i][2] = c2[i];
+  return ok;
+}
+
+/// from_principal(values, dirs) over lanes, bit for bit: the symmetric part of
+/// dirs diag(values) dirs^T as a Mandel vector, each entry of the product summed as Eigen does.
+template <class V> void from_principal_lanes(const V (&values)[3], const V (&dirs)[3][3], V (&m)[6]) noexcept {
+  using T = typename V::value_type;
+  V X[3][3];
+  for (int i = 0; i < 3; ++i) {
+    const V di[3] = {dirs[i][0] * values[0], dirs[i][1] * values[1], dirs[i][2] * values[2]};
+    for (int j = 0; j < 3; ++j) X[i][j] = eigen_row3<T>(i, di[0] * dirs[j][0], di[1] * dirs[j][1], di[2] * dirs[j][2]);
+  }
+  const V h(inv_sqrt2<T>);
+  m[0] = X[0][0];
+  m[1] = X[1][1];
+  m[2] = X[2][2];
+  m[3] = h * (X[1][2] + X[2][1]);
+  m[4] = h * (X[0][2] + X[2][0]);
+  m[5] = h * (X[0][1] + X[1][0]);
+}
+
+} // namespace icefrac::detail
