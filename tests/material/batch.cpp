@@ -89,6 +89,7 @@ template <class T> void batch_points(std::size_t n, std::vector<MaterialState<T>
 }
 
 template <class T> bool same_bits(T a, T b) { return std::memcmp(&a, &b, sizeof(T)) == 0; }
+template <class R, class T> bool same_bits(const R& lane, T b) { return same_bits(T(lane), b); } // a SIMD lane
 
 /// Runs update_batch and compares with the scalar update, point by point and bit for bit.
 template <class T, class M> void check_batch(const M& mat, const std::vector<MaterialState<T>>& states,
@@ -208,4 +209,62 @@ TEMPLATE_TEST_CASE("update_batch with one dt for every point and a single point"
   const auto r = mat.update(s, d, T(1e-3));
   CHECK(status == r.status);
   for (int k = 0; k < 6; ++k) CHECK(same_bits(st[k], r.state.stress[k]));
+}
+
+TEMPLATE_TEST_CASE("update_batch's main-plane lanes equal the scalar return bit for bit", "[material][batch]", float, double) {
+  using T = TestType;
+  using V = std::experimental::native_simd<T>;
+  constexpr int W = int(V::size());
+  if constexpr (!detail::principal_lanes_exact) {
+    WARN("Eigen's summation order of this vector width is not the one the lanes replicate: the lanes are off");
+  } else {
+    const auto el = IsotropicElastic<T>::from_young_poisson(T(9.5e9), T(0.3));
+    const auto y = WithTensionCutoff(MohrCoulomb<T>(T(0.5e6), deg(T(30))), T(0.6e6));
+    const MohrCoulomb<T> shear(T(0.5e6), deg(T(30))); // y's main plane
+    const Material mat(el, Perzyna(y, T(1e-7)));
+    const detail::PlaneLanes<V, 6> c(y, el);
+    REQUIRE(c.usable);
+    std::vector<MaterialState<T>> states;
+    std::vector<Sym6<T>> incs;
+    batch_points<T>(2048, states, incs, y);
+    const T dt = T(1e-3);
+    int taken = 0, one_plane = 0, wrong = 0, taken_other = 0;
+    for (std::size_t i0 = 0; i0 + W <= states.size(); i0 += W) {
+      V trial[6], pe[6], eq, sig[6], pe_new[6], eq_new, diss;
+      typename V::mask_type candidates(true);
+      bool main_violated[W];
+      for (int l = 0; l < W; ++l) {
+        const auto& s = states[i0 + l];
+        const Sym6<T> t = s.stress + el.stress_increment(incs[i0 + l]);
+        for (int k = 0; k < 6; ++k) {
+          trial[k][l] = t[k];
+          pe[k][l] = s.plastic_strain[k];
+        }
+        eq[l] = s.equivalent_plastic_strain;
+        candidates[l] = t.allFinite() && s.plastic_strain.allFinite() && std::isfinite(s.equivalent_plastic_strain);
+        main_violated[l] = candidates[l] && shear.principal_value(principal_values(t)) > T(0);
+      }
+      const auto take = detail::plane_lanes(c, candidates, trial, V(mat.inelastic().eta(dt)), pe, eq, sig, pe_new, eq_new, diss);
+      for (int l = 0; l < W; ++l) {
+        if (!candidates[l]) continue;
+        const auto r = mat.update(states[i0 + l], incs[i0 + l], dt);
+        // returned to the set the regions start from when the main plane is violated
+        const bool main_plane = main_violated[l] && r.plastic && r.status == Status::ok && r.work.active_sets == 1 && r.work.newton_iterations == 0;
+        one_plane += main_plane;
+        if (!take[l]) continue;
+        ++taken;
+        taken_other += !main_plane;
+        bool same = same_bits(eq_new[l], r.state.equivalent_plastic_strain) && same_bits(diss[l], r.dissipation);
+        for (int k = 0; k < 6; ++k)
+          same = same && same_bits(sig[k][l], r.state.stress[k]) && same_bits(pe_new[k][l], r.state.plastic_strain[k]);
+        wrong += !same;
+      }
+    }
+    CHECK(wrong == 0);
+    CHECK(taken_other == 0);
+    // the lanes take nearly every point that returns to the main plane alone (not those at
+    // principal()'s rare branches)
+    CHECK(taken > 100);
+    CHECK(taken >= one_plane * 9 / 10);
+  }
 }

@@ -9,8 +9,10 @@
 // closed form (core/invariants.hpp). A lane is declared elastic only when its F is
 // below -tol, tol far above the rounding of either path's F; every other lane (plastic, near the
 // surface, near a Lode corner where the closed form deflates, non-finite, explicit integrators,
-// rounded surfaces) runs the scalar update. So every result is the scalar path's, bit for bit:
-// elastic lanes compute sigma_tr with the scalar operation sequence (tests/material/batch.cpp).
+// rounded surfaces) runs the scalar update, except the plastic lanes that return to the main
+// plane of the sharp Mohr-Coulomb pyramid alone, which stay in lanes without the tangent
+// (material/batch_plane.hpp). So every result is the scalar path's, bit for bit: lanes compute
+// with the scalar operation sequence (tests/material/batch.cpp).
 // Per block of 64 points, a SIMD pass writes every lane as elastic and marks the others, then a
 // scalar pass overwrites the marked points, read from and written to their arrays directly (no
 // result buffer, no tangent built unless asked): the batch costs the scalar update of those
@@ -19,6 +21,7 @@
 #include "icefrac/core/status.hpp"
 #include "icefrac/elastic/isotropic.hpp"
 #include "icefrac/material.hpp"
+#include "icefrac/material/batch_plane.hpp"
 
 #include <experimental/simd>
 
@@ -71,6 +74,13 @@ template <class Elastic, class Inelastic, class Integrator> constexpr bool batch
   else if constexpr (std::is_void_v<Inelastic>) return true;
   else if constexpr (!std::is_same_v<Integrator, ImplicitReturn>) return false;
   else return !Inelastic::yield_type::has_smooth_part;
+}
+
+/// Whether plastic lanes that return to the main Mohr-Coulomb plane stay in SIMD lanes
+/// (material/batch_plane.hpp): the sharp pyramid, with or without the cap, and Phi = F.
+template <class Elastic, class Inelastic, class Integrator> constexpr bool batch_plane_lanes() noexcept {
+  if constexpr (!batch_vectorised<Elastic, Inelastic, Integrator>() || std::is_void_v<Inelastic>) return false;
+  else return principal_lanes_exact && has_mohr_coulomb_regions<typename Inelastic::yield_type> && linear_overstress<Inelastic>;
 }
 
 /// The planes of a principal surface with their cones about the hydrostatic axis, as SIMD
@@ -214,7 +224,7 @@ template <class V, int N>
 
 /// Updates points [0, n): out = mat.update(in, increment, dt) point by point, with the tangent
 /// when res.tangent is set. A field of `out` may alias the same field of `in` (in-place update;
-/// an aliased plastic strain is then not rewritten at elastic points); fields must not overlap
+/// an aliased plastic strain is then rewritten at elastic points only with its own value); fields must not overlap
 /// otherwise.
 template <class Elastic, class Inelastic, class Integrator>
 void update_batch(const Material<Elastic, Inelastic, Integrator>& mat, std::size_t n, const StateArrays<typename Elastic::scalar_type>& in,
@@ -277,6 +287,20 @@ void update_batch(const Material<Elastic, Inelastic, Integrator>& mat, std::size
       if constexpr (is_elastic_only) return detail::BatchPlanes<V, 0>(0);
       else return detail::BatchPlanes<V, np>(mat.inelastic().yield());
     }();
+    // the return to the main plane in lanes: not with the tangent (those lanes run the scalar update)
+    constexpr bool plane_lanes = detail::batch_plane_lanes<Elastic, Inelastic, Integrator>();
+    const auto plane_consts = [&] {
+      if constexpr (plane_lanes) return detail::PlaneLanes<V, np>(mat.inelastic().yield(), mat.elastic());
+      else return 0;
+    }();
+    const bool plane_usable = [&] {
+      if constexpr (plane_lanes) return plane_consts.usable && !res.tangent;
+      else return false;
+    }();
+    const V eta_all = [&] {
+      if constexpr (is_elastic_only) return V(T(0));
+      else return V(mat.inelastic().eta(inc.dt_all));
+    }();
     // one dt for all: gamma dt = 0 (eta = inf) makes every finite point elastic, as in the scalar
     // update; per-point dt: such points go to the scalar update, which says so itself
     const bool rate_elastic = [&] {
@@ -326,45 +350,80 @@ void update_batch(const Material<Elastic, Inelastic, Integrator>& mat, std::size
         V stress_magnitude = stdx::abs(trial[0]);
         for (int k = 1; k < 6; ++k) stress_magnitude += stdx::abs(trial[k]);
         V magnitude = stress_magnitude;
+        V pe[6], eq;
         for (int k = 0; k < 6; ++k) {
-          V pe;
-          pe.copy_from(in.plastic_strain[k] + i, stdx::element_aligned);
-          magnitude += stdx::abs(pe);
-          if (!aliased_plastic) pe.copy_to(out.plastic_strain[k] + i, stdx::element_aligned);
+          pe[k].copy_from(in.plastic_strain[k] + i, stdx::element_aligned);
+          magnitude += stdx::abs(pe[k]);
         }
-        {
-          V eq;
-          eq.copy_from(in.equivalent_plastic_strain + i, stdx::element_aligned);
-          magnitude += stdx::abs(eq);
-          if (!aliased_plastic) eq.copy_to(out.equivalent_plastic_strain + i, stdx::element_aligned);
-        }
+        eq.copy_from(in.equivalent_plastic_strain + i, stdx::element_aligned);
+        magnitude += stdx::abs(eq);
+        V eta = eta_all;
         if (inc.dt) {
           V dt;
           dt.copy_from(inc.dt + i, stdx::element_aligned);
           magnitude += dt - dt;
-          if constexpr (!is_elastic_only) stdx::where(dt < V(T(0)), magnitude) = V(std::numeric_limits<T>::quiet_NaN());
+          if constexpr (!is_elastic_only) {
+            stdx::where(dt < V(T(0)), magnitude) = V(std::numeric_limits<T>::quiet_NaN());
+            if constexpr (plane_lanes) { // Perzyna::eta per lane; RateIndependent's is 0
+              if constexpr (!Inelastic::rate_independent) {
+                const V gdt = V(mat.inelastic().fluidity()) * dt;
+                eta = V(std::numeric_limits<T>::infinity());
+                stdx::where(gdt > V(T(0)), eta) = V(T(1)) / gdt;
+              }
+            }
+          }
         }
-        Mask elastic = magnitude - magnitude == V(T(0)); // trial stress finite: stress and increment finite
+        const Mask finite = magnitude - magnitude == V(T(0)); // trial stress finite: stress and increment finite
+        Mask elastic = finite;
         if constexpr (!is_elastic_only) {
           if (!rate_elastic && stdx::any_of(elastic)) elastic = elastic && detail::batch_elastic(planes, trial, stress_magnitude);
         }
-        const bool all_elastic = stdx::all_of(elastic);
-        if (all_elastic || !aliased_stress) {
+        // lanes returned to the main plane: their stress replaces the trial, their plastic strain the input's
+        Mask plane = Mask(false);
+        V plane_diss(T(0));
+        if constexpr (plane_lanes) {
+          const Mask candidates = finite && !elastic;
+          if (plane_usable && stdx::any_of(candidates)) {
+            V sig[6], pe_new[6], eq_new, diss;
+            plane = detail::plane_lanes(plane_consts, candidates, trial, eta, pe, eq, sig, pe_new, eq_new, diss);
+            if (stdx::any_of(plane)) {
+              stdx::where(plane, plane_diss) = diss;
+              for (int k = 0; k < 6; ++k) {
+                stdx::where(plane, trial[k]) = sig[k];
+                stdx::where(plane, pe[k]) = pe_new[k];
+              }
+              stdx::where(plane, eq) = eq_new;
+            }
+          }
+        }
+        if (!aliased_plastic || stdx::any_of(plane)) {
+          for (int k = 0; k < 6; ++k) pe[k].copy_to(out.plastic_strain[k] + i, stdx::element_aligned);
+          eq.copy_to(out.equivalent_plastic_strain + i, stdx::element_aligned);
+        }
+        const Mask done = elastic || plane;
+        const bool all_done = stdx::all_of(done);
+        if (all_done || !aliased_stress) {
           for (int k = 0; k < 6; ++k) trial[k].copy_to(out.stress[k] + i, stdx::element_aligned);
         } else {
           for (int l = 0; l < W; ++l)
-            if (elastic[l])
+            if (done[l])
               for (int k = 0; k < 6; ++k) out.stress[k][i + std::size_t(l)] = trial[k][l];
         }
         std::fill_n(status_out + i, W, Status::ok);
         if (work_out) std::fill_n(work_out + i, W, UpdateWork{});
-        if (dissipation_out) std::fill_n(dissipation_out + i, W, T(0));
+        if (dissipation_out) plane_diss.copy_to(dissipation_out + i, stdx::element_aligned);
         if (plastic_out) std::fill_n(plastic_out + i, W, false);
+        if (stdx::any_of(plane))
+          for (int l = 0; l < W; ++l)
+            if (plane[l]) {
+              if (work_out) work_out[i + std::size_t(l)] = UpdateWork{1, 0, 0}; // one active set, no Newton step
+              if (plastic_out) plastic_out[i + std::size_t(l)] = true;
+            }
         if (tangent_out)
           for (int rc = 0; rc < 36; ++rc) V(D_rows[rc]).copy_to(tangent_out + std::size_t(rc) * tangent_stride + i, stdx::element_aligned);
-        if (!all_elastic)
+        if (!all_done)
           for (int l = 0; l < W; ++l)
-            if (!elastic[l]) scalar_points |= std::uint64_t(1) << (i - b0 + std::size_t(l));
+            if (!done[l]) scalar_points |= std::uint64_t(1) << (i - b0 + std::size_t(l));
       }
       for (; scalar_points; scalar_points &= scalar_points - 1) scalar_point(b0 + std::size_t(std::countr_zero(scalar_points)));
     }
