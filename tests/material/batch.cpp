@@ -6,7 +6,9 @@
 // and out of place (in place with a padded tangent stride), for the sharp surface with the cap
 // (vectorised; also cohesionless), the rounded surface and explicit Euler (scalar), and the
 // elastic law alone. The points include huge stresses, whose J2 overflows in the SIMD check, and
-// tiny ones, whose J2 underflows.
+// tiny ones, whose J2 underflows. The lanes that return to the main Mohr-Coulomb plane are also
+// compared with the scalar update directly, and must take every point whose return is that plane
+// alone.
 #include "support.hpp"
 
 #include <icefrac/elastic/isotropic.hpp>
@@ -211,7 +213,7 @@ TEMPLATE_TEST_CASE("update_batch with one dt for every point and a single point"
   for (int k = 0; k < 6; ++k) CHECK(same_bits(st[k], r.state.stress[k]));
 }
 
-TEMPLATE_TEST_CASE("update_batch's main-plane lanes equal the scalar return bit for bit", "[material][batch]", float, double) {
+TEMPLATE_TEST_CASE("update_batch main-plane lanes equal the scalar return bit for bit", "[material][batch]", float, double) {
   using T = TestType;
   using V = std::experimental::native_simd<T>;
   constexpr int W = int(V::size());
