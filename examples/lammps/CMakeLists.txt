@@ -14,6 +14,7 @@ target_include_directories(icefrac-lammps SYSTEM PRIVATE $<TARGET_PROPERTY:fmt::
 
 add_executable(icefrac-lammps-specimen specimen.cpp)
 target_link_libraries(icefrac-lammps-specimen PRIVATE icefrac::icefrac icefrac_warnings)
+target_include_directories(icefrac-lammps-specimen PRIVATE ${PROJECT_SOURCE_DIR}/examples) # the scene kit's Morton order
 
 # ctest label "engines": one sheared bond (force, torques, virial against a hand calculation), the bar (closed forms, restart, 1 == 2 ranks) and the hyperboloid (within
 # 2 % of icefrac-cylinder on the same packing, 1 == 2 ranks). mpirun runs with --oversubscribe.

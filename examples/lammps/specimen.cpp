@@ -9,6 +9,7 @@
 // RADIUS [m] sets the element density (seed 002 eq 9), RATE [1/s] the strain rate.
 #include <icefrac/bond/cpm_ice.hpp>
 #include <icefrac/core/tensor.hpp>
+#include <scene/ordering.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -70,32 +71,15 @@ std::vector<Sphere> read_packing(const std::string& file) {
   return s;
 }
 
-// The spheres along a Z-order (Morton) curve of cells of 2 r_max: spheres close in space get
-// close ids, so LAMMPS, which keeps its atoms in read order here, finds a bond's two records
-// close in memory. Ties keep the file's order.
+// The spheres along the Morton curve of their bounding box (the scene kit's, as the drivers
+// number theirs): spheres close in space get close ids, so LAMMPS, which keeps its atoms in read
+// order here, finds a bond's two records close in memory. Ties keep the file's order.
 void z_order(std::vector<Sphere>& s) {
-  double rmax = 0;
-  V3 lo = V3::Constant(std::numeric_limits<double>::max());
-  for (const auto& q : s) rmax = std::max(rmax, q.r), lo = lo.cwiseMin(q.x);
-  const auto spread = [](std::uint64_t v) { // the low 21 bits of v, two zero bits between each
-    v &= 0x1fffff;
-    v = (v | v << 32) & 0x1f00000000ffffULL;
-    v = (v | v << 16) & 0x1f0000ff0000ffULL;
-    v = (v | v << 8) & 0x100f00f00f00f00fULL;
-    v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
-    v = (v | v << 2) & 0x1249249249249249ULL;
-    return v;
-  };
-  std::vector<std::pair<std::uint64_t, std::size_t>> key(s.size());
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    std::uint64_t code = 0;
-    for (int a = 0; a < 3; ++a) code |= spread(std::uint64_t((s[i].x[a] - lo[a]) / (2 * rmax))) << a;
-    key[i] = {code, i};
-  }
-  std::sort(key.begin(), key.end());
+  std::vector<V3> x(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) x[i] = s[i].x;
   std::vector<Sphere> sorted;
   sorted.reserve(s.size());
-  for (const auto& k : key) sorted.push_back(s[k.second]);
+  for (const std::size_t i : icefrac::scene::morton_order(x)) sorted.push_back(s[i]);
   s = std::move(sorted);
 }
 
