@@ -144,18 +144,24 @@ template <class T> void cpm_interaction_pass(benchmark::State& state, bool curve
   state.counters["bytes_per_bond"] = bytes;
   state.counters["stream_fraction"] = bytes * bond_steps / seconds / stream_bandwidth();
 }
+// The specimen's bonds in SortedBonds, prepared for one thread.
+template <class T> SortedBonds<T, Bond<T>> sorted_bonds(const Specimen<T>& sp) {
+  set_threads(1);
+  SortedBonds<T, Bond<T>> bonds;
+  for (std::size_t k = 0; k < sp.bonds.size(); ++k) bonds.add(sp.bonds.pair[k], sp.bonds.state[k]);
+  bonds.prepare(sp.p.size(), 1);
+  return bonds;
+}
+
 // The same pass with the bonds in SortedBonds (the cylinder driver's): each particle's sums in
 // the bond loop, no force record or incidence pass; the same forces bit for bit.
 template <class T> void BM_cpm_sorted_pass(benchmark::State& state) {
-  set_threads(1);
   Specimen<T> sp;
-  SortedBonds<T, Bond<T>> bonds;
-  for (std::size_t k = 0; k < sp.bonds.size(); ++k) bonds.add(sp.bonds.pair[k], sp.bonds.state[k]);
+  auto bonds = sorted_bonds(sp);
   const auto law = CpmBond<T>::make(grinevich2023_ice<T>());
   const T dt = T(1.3e-6);
   const auto cpm = [law](std::size_t, const SphereContact<T>& g, Bond<T>& b)
                          __attribute__((always_inline)) { return cpm_bond_force(law, g, b); };
-  bonds.prepare(sp.p.size(), 1);
   for (auto _ : state) {
     bonds.compute_in_team(sp.p, dt, cpm);
     benchmark::DoNotOptimize(sp.p.force[0]);
@@ -172,20 +178,15 @@ template <int W, class T>
                                                                           const SphereContactLanes<T, W>& g, Bond<T>* bonds) noexcept {
   using L = Lanes<T, W>;
   using L3 = LaneVec3<T, W>;
-  CpmStateLanes<T, W> s;
-  s.kappa = L([&](auto l) { return bonds[k[l]].cpm.kappa; });
-  s.omega = L([&](auto l) { return bonds[k[l]].cpm.omega; });
-  s.eps_n_pl = L([&](auto l) { return bonds[k[l]].cpm.eps_n_pl; });
-  s.eps_t_pl = L3::gather([&](int l) -> const Vec3<T>& { return bonds[k[l]].cpm.eps_t_pl; });
+  const auto s = CpmStateLanes<T, W>::gather([&](int l) -> const CpmState<T>& { return bonds[k[l]].cpm; });
   const L inv_length([&](auto l) { return bonds[k[l]].inv_length; });
   const L length([&](auto l) { return bonds[k[l]].length; });
   const L3 eps_t = g.rotate(L3::gather([&](int l) -> const Vec3<T>& { return bonds[k[l]].eps_t; })) + g.shear_increment * inv_length;
   const CpmResultLanes<T, W> r = update_lanes(law, s, (g.distance - length) * inv_length, eps_t);
   for (int l = 0; l < W; ++l)
     if (active[l]) {
-      Bond<T>& b = bonds[k[l]];
-      b.cpm = {r.state.kappa[l], r.state.omega[l], r.state.eps_n_pl[l], r.state.eps_t_pl.lane(l)};
-      b.eps_t = eps_t.lane(l);
+      bonds[k[l]].cpm = r.state.lane(l);
+      bonds[k[l]].eps_t = eps_t.lane(l);
     }
   const L area([&](auto l) { return bonds[k[l]].area; });
   return {area * (r.sigma_n * g.normal + r.sigma_t), LaneMask<T, W>(true)};
@@ -196,15 +197,12 @@ template <int W, class T>
 // native preset on a processor with AVX-512.
 template <class T> void BM_cpm_sorted_lanes_pass(benchmark::State& state) {
   constexpr int W = int(stdx::native_simd<T>::size());
-  set_threads(1);
   Specimen<T> sp;
-  SortedBonds<T, Bond<T>> bonds;
-  for (std::size_t k = 0; k < sp.bonds.size(); ++k) bonds.add(sp.bonds.pair[k], sp.bonds.state[k]);
+  auto bonds = sorted_bonds(sp);
   const auto law = CpmBond<T>::make(grinevich2023_ice<T>());
   const T dt = T(1.3e-6);
   const auto cpm = [law](const std::uint32_t(&k)[W], const LaneMask<T, W>& active, const SphereContactLanes<T, W>& g,
                          Bond<T>* b) __attribute__((always_inline)) { return cpm_bond_force_lanes<W>(law, k, active, g, b); };
-  bonds.prepare(sp.p.size(), 1);
   for (auto _ : state) {
     bonds.template compute_lanes_in_team<W>(sp.p, dt, cpm);
     benchmark::DoNotOptimize(sp.p.force[0]);

@@ -62,8 +62,7 @@ struct Link {
   T ref_length = 0;      // L0 [m] (CpmBondGeometry::ref_length)
   T inv_length = 0;      // 1 / L0 [1/m]
   V3 eps_t = V3::Zero(); // total shear strain, rotated with the contact (ScGeom)
-  bool cohesive = false;
-  bool touching = false; // contacts only: a CPM interaction exists
+  bool touching = false; // contacts only: a CPM interaction exists (bonds and contacts are kept apart)
 
   void set_geometry(T r1, T r2, T distance) {
     const auto geo = CpmBondGeometry<T>::sphere_sphere(r1, r2, distance);
@@ -190,7 +189,6 @@ private:
   void make_bonds(const std::vector<scene::Sphere<T>>& spheres) {
     for (const scene::Pair& pr : scene::bond_pairs(spheres, o_.interaction_factor)) {
       Link l;
-      l.cohesive = true;
       const T d = (p_.position[std::size_t(pr.j)] - p_.position[std::size_t(pr.i)]).norm();
       l.set_geometry(p_.radius[std::size_t(pr.i)], p_.radius[std::size_t(pr.j)], d);
       bonds_.add(pr, l);
@@ -244,27 +242,26 @@ private:
                             : (o_.loading == Loading::plates ? std::numbers::pi * std::pow(shape.end_radius, 2) : shape.neck_area());
   }
 
-  /// The CPM law on one interaction (docs/cpm.md "Every step"); Fn n + Fs on i at the contact point
-  /// (a SphereForce: the kit takes the torques from the arms along the normal). `law` is law_ or
-  /// the bond loop's own copy of it; pairs[k] is the interaction's pair.
-  [[gnu::always_inline]] scene::SphereForce<T> cpm(const CpmBond<T>& law, const std::vector<scene::Pair>& pairs, std::size_t k,
-                                                   const scene::SphereContact<T>& g, Link& l) const {
+  /// The CPM law on one contact, non-cohesive (docs/cpm.md "Every step"): a candidate becomes a
+  /// CPM interaction once its spheres touch and stops being one when the law breaks it (Yade
+  /// deletes it; a contact may form again later). Fn n + Fs on i at the contact point (a
+  /// SphereForce: the kit takes the torques from the arms along the normal).
+  [[gnu::always_inline]] scene::SphereForce<T> contact(std::size_t k, const scene::SphereContact<T>& g, Link& l) const {
     scene::SphereForce<T> f;
-    if (!l.cohesive && !l.touching) { // a candidate contact: CPM interaction only once touching
+    if (!l.touching) {
       if (g.penetration <= 0) return f;
       l.touching = true;
-      const scene::Pair pr = pairs[k];
+      const scene::Pair pr = contacts_.pair[k];
       l.set_geometry(p_.radius[std::size_t(pr.i)], p_.radius[std::size_t(pr.j)], g.distance);
       l.cpm = {};
       l.eps_t.setZero();
     }
     const T eps_n = (g.distance - l.ref_length) * l.inv_length; // (d - L0) / L0
     const V3 eps_t = g.rotate(l.eps_t) + g.shear_increment * l.inv_length;
-    const CpmResult<T> r = l.cohesive ? law.update(l.cpm, eps_n, eps_t) : law.update_noncohesive(l.cpm, eps_n, eps_t);
+    const CpmResult<T> r = law_.update_noncohesive(l.cpm, eps_n, eps_t);
     if (r.status != Status::ok) return f;
-    if (r.broken) { // Yade deletes the interaction; a contact may form again later
+    if (r.broken) {
       l.touching = false;
-      if (l.cohesive) f.keep = false;
       return f;
     }
     l.cpm = r.state;
@@ -273,7 +270,8 @@ private:
     return f;
   }
 
-  /// cpm() for W cohesive bonds at once (SortedBonds' lanes): lane by lane the same bits.
+  /// The CPM law on W cohesive bonds at once (SortedBonds' lanes), with update()'s bits lane by
+  /// lane: a bond whose status is not ok keeps its state and gives no force; a broken one ends.
   template <int W>
   [[gnu::always_inline]] static scene::SphereForceLanes<T, W> cpm_lanes(const CpmBond<T>& law, const std::uint32_t (&k)[W],
                                                                         const LaneMask<T, W>& active,
@@ -281,22 +279,16 @@ private:
     using L = Lanes<T, W>;
     using L3 = LaneVec3<T, W>;
     const auto field = [&](auto member) { return L([&](auto l) { return links[k[l]].*member; }); };
-    CpmStateLanes<T, W> s;
-    s.kappa = L([&](auto l) { return links[k[l]].cpm.kappa; });
-    s.omega = L([&](auto l) { return links[k[l]].cpm.omega; });
-    s.eps_n_pl = L([&](auto l) { return links[k[l]].cpm.eps_n_pl; });
-    s.eps_t_pl = L3::gather([&](int l) -> const V3& { return links[k[l]].cpm.eps_t_pl; });
+    const auto s = CpmStateLanes<T, W>::gather([&](int l) -> const CpmState<T>& { return links[k[l]].cpm; });
     const L inv_length = field(&Link::inv_length);
     const L eps_n = (g.distance - field(&Link::ref_length)) * inv_length;
     const L3 eps_t = g.rotate(L3::gather([&](int l) -> const V3& { return links[k[l]].eps_t; })) + g.shear_increment * inv_length;
     const CpmResultLanes<T, W> r = update_lanes(law, s, eps_n, eps_t);
-    // a bond whose status is not ok keeps its state and gives no force; a broken one ends
     const auto carries = r.ok && !r.broken;
     for (int l = 0; l < W; ++l)
       if (active[l] && carries[l]) {
-        Link& link = links[k[l]];
-        link.cpm = {r.state.kappa[l], r.state.omega[l], r.state.eps_n_pl[l], r.state.eps_t_pl.lane(l)};
-        link.eps_t = eps_t.lane(l);
+        links[k[l]].cpm = r.state.lane(l);
+        links[k[l]].eps_t = eps_t.lane(l);
       }
     scene::SphereForceLanes<T, W> f;
     f.force = select(carries, field(&Link::area) * (r.sigma_n * g.normal + r.sigma_t), L3::zero());
@@ -383,7 +375,7 @@ private:
     const auto bond_lanes = [law = law_](const std::uint32_t(&k)[lanes], const LaneMask<T, lanes>& active,
                                          const SphereContactLanes<T, lanes>& g, Link* links)
                                 __attribute__((always_inline)) { return cpm_lanes<lanes>(law, k, active, g, links); };
-    const auto contact_law = [this](std::size_t k, const SphereContact<T>& g, Link& l) { return cpm(law_, contacts_.pair, k, g, l); };
+    const auto contact_law = [this](std::size_t k, const SphereContact<T>& g, Link& l) { return contact(k, g, l); };
     const bool contacts = contacts_.size() > 0; // the same on every thread
     parallel_region(std::ptrdiff_t(interactions), [&] {
       bonds_.compute_lanes_in_team<lanes>(p_, dt_, bond_lanes);

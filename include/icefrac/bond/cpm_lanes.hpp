@@ -15,6 +15,15 @@ namespace icefrac {
 template <class T, int W> struct CpmStateLanes {
   Lanes<T, W> kappa, omega, eps_n_pl;
   LaneVec3<T, W> eps_t_pl;
+
+  /// Lane l from state(l), a callable returning a CpmState<T> (a bond's, wherever it is kept).
+  template <class F> [[gnu::always_inline]] static CpmStateLanes gather(F&& state) noexcept {
+    return {Lanes<T, W>([&](auto l) { return state(int(l)).kappa; }), Lanes<T, W>([&](auto l) { return state(int(l)).omega; }),
+            Lanes<T, W>([&](auto l) { return state(int(l)).eps_n_pl; }),
+            LaneVec3<T, W>::gather([&](int l) -> const Vec3<T>& { return state(l).eps_t_pl; })};
+  }
+  /// Lane l as a CpmState.
+  [[gnu::always_inline]] CpmState<T> lane(int l) const noexcept { return {kappa[l], omega[l], eps_n_pl[l], eps_t_pl.lane(l)}; }
 };
 
 /// W bonds' CpmResult: `state` is the input state in every lane whose status is not ok, as
