@@ -34,6 +34,7 @@ struct Config {
   unsigned long long seed = 1;
   int ensemble = 0;          ///< > 0: that many runs, seeds seed .. seed + ensemble - 1
   int intfail = 4;
+  std::string bond_curve = "knee";
   bool no_structure = false;
   bool no_pile_up = false;
   int threads = 0;
@@ -106,6 +107,10 @@ inline void add_options(CLI::App& app, Config& c) {
   app.add_flag("--no-pile-up", c.no_pile_up, "erode blocks crushed through at the wall instead of piling their ice up beside it");
   // bonds and scatter
   app.add_option("--intfail", c.intfail, "failed points (of 4) that delete a bond [-]")->check(CLI::Range(1, 4))->capture_default_str();
+  app.add_option("--bond-curve", c.bond_curve,
+                 "the bonds' normalized load curve: knee (the paper's tabulated curve with A_TSLC = 0.2683) or "
+                 "exponential (an exponential tail of the same area)")
+      ->check(CLI::IsMember({"knee", "exponential"}))->capture_default_str();
   app.add_option("--scatter", c.scatter, "bond strengths scaled by U[1-s, 1+s] [-]")->check(in_range(0, 0.99))->default_str("0 (0.1 with --ensemble)");
   app.add_option("--seed", c.seed, "random seed of the scatter [-] (with --ensemble: the first member's)")
       ->check(scene::non_negative_integer)->capture_default_str();

@@ -11,10 +11,13 @@
 //
 // The DEM blocks are rigid, so the bond must carry the elasticity of the bulk too: its penalty is
 // the paper's interface stiffness T/(lambda_1 delta^F) in series with the bulk E_r/L over the
-// centre distance L. Folded into the curve, this is a later onset
-//   lambda_1,eff = lambda_1 + T L/(E_r delta_I^F),
-// with the softening tail re-fitted so that the area stays A_TSLC (so G and delta^F are the
-// paper's). The curve is linear up to lambda_1,eff and then decays exponentially to t(1) = 0.
+// centre distance L. Folded into the curve, the bulk stretches it by t T L/(E_r delta_I^F):
+//   - the knee (default): the paper's tabulated load curve, (0, 0) (lambda_1, 1) (lambda_2, q)
+//     (1, 0) with lambda_2 = 0.1 and the area A_TSLC, each point moved by t_k T L/(E_r delta_I^F).
+//     The bulk returns on unloading what it took, so the area stays A_TSLC exactly;
+//   - the exponential: linear up to lambda_1,eff = lambda_1 + T L/(E_r delta_I^F), then an
+//     exponential tail re-fitted to the area A_TSLC.
+// Either way G and delta^F are the paper's.
 #include "scene_data.hpp"
 
 #include <icefrac/cohesive/cohesive_law.hpp>
@@ -30,10 +33,35 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace icefrac::rubble {
 
-template <class T> using BondLaw = CohesiveLaw<T, ExponentialTslc<T>, PowerLawMixedMode<T>>;
+/// The bond's normalized load curve, one of two shapes (header comment); value() and the rest
+/// branch on the shape, which every bond of a run shares.
+template <class T> class BondCurve {
+public:
+  using scalar_type = T;
+  explicit BondCurve(TabulatedTslc<T> knee) : knee_(std::move(knee)), tabulated_(true) {}
+  explicit BondCurve(ExponentialTslc<T> exponential) : exponential_(exponential), tabulated_(false) {}
+  T value(T l) const noexcept { return tabulated_ ? knee_.value(l) : exponential_.value(l); }
+  T integral(T l) const noexcept { return tabulated_ ? knee_.integral(l) : exponential_.integral(l); }
+  T area() const noexcept { return tabulated_ ? knee_.area() : exponential_.area(); }
+  T initial_slope() const noexcept { return tabulated_ ? knee_.initial_slope() : exponential_.initial_slope(); }
+  T onset() const noexcept { return tabulated_ ? knee_.onset() : exponential_.onset(); }
+  T rise_end() const noexcept { return tabulated_ ? knee_.rise_end() : exponential_.rise_end(); }
+  T dissipation_between(T a, T b) const noexcept {
+    return tabulated_ ? knee_.dissipation_between(a, b) : exponential_.dissipation_between(a, b);
+  }
+  bool tabulated() const noexcept { return tabulated_; }
+
+private:
+  TabulatedTslc<T> knee_{{T(0), T(0.5), T(1)}, {T(0), T(1), T(0)}}; // unused by an exponential curve
+  ExponentialTslc<T> exponential_{T(0.5), T(1)};                     // unused by a knee
+  bool tabulated_;
+};
+
+template <class T> using BondLaw = CohesiveLaw<T, BondCurve<T>, PowerLawMixedMode<T>>;
 template <class T> using Friction = CoulombFriction<T, FrictionDecay<T>>;
 
 /// Everything a run needs from one simulation of Tables 7-8.
@@ -47,6 +75,7 @@ template <class T> struct RubbleMaterial {
   T G_II;              ///< [J/m^2]
   T lambda_1;          ///< the paper's onset of damage (Table 9) [-]
   T area;              ///< A_TSLC [-]
+  bool exponential = false; ///< the bond curve's shape: an exponential tail instead of the paper's knee
   T xmu;               ///< XMU [-] of eq 9 (section 3.1: 1)
   FrictionCoefficients<T> ice_ice;       ///< Table 6 set with the simulation's D_c
   FrictionCoefficients<T> ice_structure; ///< section 4.2: 0.1, 0.05, 0.02
@@ -89,7 +118,20 @@ template <class T> struct RubbleMaterial {
   /// energies (Table 9: L_z/L_x for a horizontal face).
   BondLaw<T> bond_law(T distance, T G_scale = T(1)) const {
     CohesiveParameters<T> p{tensile, shear, G_scale * G_I, G_scale * G_II, T(0)};
-    return BondLaw<T>(p, ExponentialTslc<T>::with_area(bond_onset(distance, G_scale), area), PowerLawMixedMode<T>(xmu));
+    return BondLaw<T>(p, bond_curve(distance, G_scale), PowerLawMixedMode<T>(xmu));
+  }
+
+  /// The bond's curve for that face (header comment). The knee in series with a bulk so soft that
+  /// the knee would fall behind the peak (a snap-back, centre distances above about 1.7 m) keeps
+  /// the knee lambda_2 - lambda_1 past the peak, its height re-fitted to the area.
+  BondCurve<T> bond_curve(T distance, T G_scale = T(1)) const {
+    const T onset = bond_onset(distance, G_scale);
+    if (exponential) return BondCurve<T>(ExponentialTslc<T>::with_area(onset, area));
+    const T lambda_2 = T(paper_tslc_knee);
+    const auto knee = TabulatedTslc<T>::knee_with_area(lambda_1, lambda_2, area);
+    const T bulk = onset - lambda_1, q = knee.tractions()[2];
+    if (bulk * (T(1) - q) < lambda_2 - lambda_1) return BondCurve<T>(knee.in_series_with(bulk));
+    return BondCurve<T>(TabulatedTslc<T>::knee_with_area(onset, onset + (lambda_2 - lambda_1), area));
   }
 
   HertzNormal<T> block_block() const { return HertzNormal<T>::from_materials(modulus, T(poisson), modulus, T(poisson)); }

@@ -131,7 +131,9 @@ template <class T> Rubble<T> make_scene(const Config& c) {
   opt.intfail = c.intfail;
   opt.scatter = T(c.scatter);
   opt.seed = c.seed;
-  return Rubble<T>(make_field(spec), RubbleMaterial<T>::from(*find_simulation(c.sim)), opt);
+  RubbleMaterial<T> mat = RubbleMaterial<T>::from(*find_simulation(c.sim));
+  mat.exponential = c.bond_curve == "exponential";
+  return Rubble<T>(make_field(spec), mat, opt);
 }
 
 /// The panel forces as window means at `rate` [Hz] and their resultants P_x, P_y, P_t (eq 1-5).

@@ -107,6 +107,9 @@ inline constexpr double poisson = 0.3;          ///< nu [-] (docs/references.md,
 inline constexpr double paper_lambda1_event1 = 0.005;
 inline constexpr double paper_lambda1_event2 = 0.001;
 inline constexpr double paper_tslc_area = 0.2683;
+/// lambda_2 [-] of the knee, (lambda_2, q) with q from the area, of the long-tailed load curve
+/// icefrac reads into Fig 6b (the tail that gives A_TSLC = 0.2683 < 1/2).
+inline constexpr double paper_tslc_knee = 0.1;
 inline constexpr double paper_block_size = 0.200; ///< bulk element size in x and y [m], section 4
 inline constexpr double paper_simulated_time = 60; ///< [s], section 5
 inline constexpr double paper_sampling_rate = 50;  ///< [Hz] of the paper's simulations, both events (section 5)

@@ -242,3 +242,29 @@ TEMPLATE_TEST_CASE("curves of a given area: knee_with_area and ExponentialTslc::
   test::require_parameter_error([] { TabulatedTslc<T>::knee_with_area(T(0.005), T(0.1), T(0.01)); }, "A_TSLC");
   test::require_parameter_error([] { ExponentialTslc<T>::with_area(T(0.005), T(0.6)); }, "A_TSLC");
 }
+
+TEMPLATE_TEST_CASE("a tabulated curve in series with an elastic bulk: points stretched by t bulk, the area kept",
+                   "[tslc][area]", float, double) {
+  using T = TestType;
+  const auto knee = TabulatedTslc<T>::knee_with_area(T(0.005), T(0.1), T(0.26827));
+  for (double b : {0.0, 0.0133, 0.107}) {
+    const T bulk = T(b);
+    const auto s = knee.in_series_with(bulk);
+    REQUIRE(s.size() == knee.size());
+    // lambda(t) = lambda_interface(t) + t bulk at every point and, both being linear in t along a
+    // segment, between them: check at the midpoints of each interface segment
+    for (std::size_t k = 0; k + 1 < knee.size(); ++k) {
+      const T l = (knee.lambdas()[k] + knee.lambdas()[k + 1]) / T(2);
+      const T t = knee.value(l);
+      CHECK(s.value(l + t * bulk) == Approx(t).epsilon(64 * eps<T>).margin(64 * eps<T>));
+    }
+    CHECK(s.onset() == knee.onset() + bulk);
+    CHECK(s.initial_slope() == Approx(T(1) / (T(0.005) + bulk)).epsilon(16 * eps<T>));
+    // the bulk's elastic energy, int t d(t bulk), is zero over the whole path from t = 0 back to 0
+    CHECK(s.area() == Approx(knee.area()).epsilon(16 * eps<T>));
+  }
+  CHECK(knee.in_series_with(T(0)).lambdas()[2] == knee.lambdas()[2]);
+  test::require_parameter_error([&] { (void)knee.in_series_with(T(-1e-3)); }, "bulk");
+  // q = 0.4387: the knee (0.1 + q bulk) falls behind the peak (0.005 + bulk) once bulk > 0.095/(1 - q)
+  test::require_parameter_error([&] { (void)knee.in_series_with(T(0.2)); }, "lambda[2]");
+}

@@ -54,6 +54,34 @@ TEMPLATE_TEST_CASE("sim 1-1 reproduces seed 001 Table 9 (event 1 column)", "[rub
   CHECK(m.mass_damping == Approx(0.0075 * 4 * 3.14159265358979 * 2.5).epsilon(1e-6)); // eq 22
 }
 
+TEMPLATE_TEST_CASE("the bond's knee curve is the paper's load curve in series with the bulk", "[rubble][material]", float, double) {
+  using T = TestType;
+  auto m = RubbleMaterial<T>::from(*find_simulation("1-1"));
+  const auto paper = TabulatedTslc<T>::knee_with_area(m.lambda_1, T(paper_tslc_knee), m.area);
+  const T q = paper.tractions()[2];
+  for (T distance : {T(0.2), T(0.76), T(1.52)}) {
+    const auto c = m.bond_curve(distance);
+    REQUIRE(c.tabulated());
+    // the bulk's stretch at t = 1, T L/(E_r delta^F), moves the peak and the knee by t times it
+    const T bulk = m.tensile * distance / (m.modulus * m.delta_I_F());
+    CHECK(c.onset() == Approx(double(m.lambda_1 + bulk)).epsilon(64 * test::eps<T>));
+    const T knee = T(paper_tslc_knee) + q * bulk;
+    CHECK(c.value(knee) == Approx(double(q)).epsilon(64 * test::eps<T>));
+    CHECK(c.area() == Approx(paper_tslc_area).epsilon(64 * test::eps<T>));
+  }
+  // a coarse block's bulk that would put the knee behind the peak: the knee stays 0.095 past it
+  const T far = T(3.2);
+  const auto c = m.bond_curve(far);
+  CHECK(c.area() == Approx(paper_tslc_area).epsilon(64 * test::eps<T>));
+  CHECK(c.value(c.onset() + T(paper_tslc_knee) - m.lambda_1) < q);
+  // the exponential shape: the same onset and area (the tail fitted by bisection in double)
+  m.exponential = true;
+  const auto e = m.bond_curve(T(0.2));
+  REQUIRE(!e.tabulated());
+  CHECK(e.onset() == m.bond_onset(T(0.2)));
+  CHECK(e.area() == Approx(paper_tslc_area).epsilon(1e-4));
+}
+
 TEMPLATE_TEST_CASE("the field fills 5D x 6D x h with face-bonded blocks at the floating draft", "[rubble][field]", float, double) {
   using T = TestType;
   FieldSpec<T> s;

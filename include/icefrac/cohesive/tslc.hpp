@@ -242,6 +242,20 @@ public:
     return TabulatedTslc({T(0), lambda_1, lambda_2, T(1)}, {T(0), T(1), q, T(0)});
   }
 
+  /// This interface curve in series with a linear elastic bulk that stretches by `bulk` [-]
+  /// (normalized like lambda) at t = 1: each point (lambda_k, t_k) moves to (lambda_k + t_k bulk, t_k).
+  /// Exact between the points too (both stretches are linear in t along a segment). The bulk
+  /// gives back on unloading what it took, so the area, A_TSLC, is unchanged; the secant
+  /// lambda_k/t_k + bulk keeps its order. A bulk so soft that a softening point moves past the
+  /// peak's (bulk (1 - t_k) >= lambda_k - onset) gives the ParameterError of that point.
+  TabulatedTslc in_series_with(T bulk) const {
+    check::require(std::isfinite(bulk) && bulk >= T(0), "bulk", bulk, "[0, inf) of the normalized separation");
+    std::vector<T> x(x_.size());
+    for (std::size_t k = 0; k + 1 < x_.size(); ++k) x[k] = x_[k] + y_[k] * bulk;
+    x.back() = T(1); // t = 0 there: no bulk stretch, and exactly 1 as the constructor requires
+    return TabulatedTslc(std::span<const T>(x), std::span<const T>(y_));
+  }
+
   /// t(lambda) by linear interpolation (binary search over the points: O(log n)).
   T value(T lambda) const noexcept {
     const T x = detail::clamp01(lambda);
