@@ -16,9 +16,10 @@ template <class T> void Rubble<T>::rotations() {
 }
 
 /// A bond's 4 points at once, as the coefficients of an Eigen array (su = -1, -1, +1, +1 and sv = -1, +1, -1, +1,
-/// as point()), while all are intact, on the TSLC's linear rise and below the crushing cap: what
-/// the bonds of a sheet at rest do. The same law and the same forces as the point-by-point path,
-/// but its sums are taken in Eigen's order. Returns false, changing nothing, for any other
+/// as point()), while all are intact, none is damaged further (each on the TSLC's linear rise or
+/// inside its lambda_max: CohesiveLaw::update_secant) and all are below the crushing cap: what
+/// the bonds of a sheet at rest do, and most bonds of a cracked one. The same law, forces and sums
+/// as the point-by-point path, bit for bit in double. Returns false, changing nothing, for any other
 /// bond (and with the work book, which needs each point's force).
 template <class T>
 bool Rubble<T>::rising_points(BondState<T>& s, const BondGeometry<T>& g, const BondLaw<T>& law,
@@ -37,15 +38,17 @@ bool Rubble<T>::rising_points(BondState<T>& s, const BondGeometry<T>& g, const B
   V lmax;
   for (int l = 0; l < 4; ++l) lmax[l] = s.point[std::size_t(l)].lambda_max;
   std::array<V, 3> traction;
-  if (!law.update_rising(lmax, {dot(t1), dot(t2), V(dot(n) - Eigen::Map<const V>(s.closure.data()))}, traction)) return false;
+  const V secant = Eigen::Map<const V>(s.secant.data());
+  if (!law.update_secant(lmax, secant, {dot(t1), dot(t2), V(dot(n) - Eigen::Map<const V>(s.closure.data()))}, traction))
+    return false;
   const V fn = g.share * traction[2];
   if (opt_.crushing && (fn < -g.cap).any()) return false;
   const V fs1 = g.share * traction[0], fs2 = g.share * traction[1];
-  for (int c = 0; c < 3; ++c) {
+  for (int c = 0; c < 3; ++c) { // the point-by-point path's sums (bond_forces)
     const V F = (fs1 * t1[c] + fs2 * t2[c]) + fn * n[c];
-    total[c] = F.sum();
-    fu[c] = (su * F).sum();
-    fv[c] = (sv * F).sum();
+    total[c] = (F[0] + F[1]) + (F[2] + F[3]);
+    fu[c] = (F[2] + F[3]) - (F[0] + F[1]);
+    fv[c] = (F[1] + F[3]) - (F[0] + F[2]);
   }
   for (int l = 0; l < 4; ++l) s.point[std::size_t(l)].lambda_max = lmax[l];
   return true;
@@ -87,7 +90,8 @@ template <class T> void Rubble<T>::bond_forces() {
     // sum F_q, sum su F_q, sum sv F_q over the points: the force and what the moment needs
     Vec3<T> total, fu, fv;
     int failed = 0;
-    if (!rising_points(s, g, law, {n, t1, t2}, {d0, du, dv}, total, fu, fv)) {
+    s.lanes = rising_points(s, g, law, {n, t1, t2}, {d0, du, dv}, total, fu, fv);
+    if (!s.lanes) {
       // point q at separation d: its force on i (j feels the opposite), zero when it has failed
       const auto point = [&](int q, const Vec3<T>& d) -> Vec3<T> {
         CohesiveState<T>& st = s.point[std::size_t(q)];
@@ -117,6 +121,7 @@ template <class T> void Rubble<T>::bond_forces() {
           s.last[std::size_t(q)] = d;
           s.last_force[std::size_t(q)] = F;
         }
+        if (r.state.lambda_max != st.lambda_max) s.secant[std::size_t(q)] = law.secant(r.state.lambda_max);
         st = r.state;
         if (st.failed) ++failed;
         return F;

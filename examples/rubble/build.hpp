@@ -53,6 +53,7 @@ template <class T> void Rubble<T>::build() {
     geometry_.push_back(bond_geometry(f, at->second));
     BondState<T> s;
     s.face = int(k);
+    s.secant.fill(laws_[at->second].secant(T(0)));
     bonds_.add({f.i, f.j}, s);
   }
   wall_springs_.assign(n, {});

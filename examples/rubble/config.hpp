@@ -34,7 +34,7 @@ struct Config {
   unsigned long long seed = 1;
   int ensemble = 0;          ///< > 0: that many runs, seeds seed .. seed + ensemble - 1
   int intfail = 4;
-  std::string bond_curve = "knee";
+  std::string bond_curve = "exponential";
   bool no_structure = false;
   bool no_pile_up = false;
   int threads = 0;
@@ -108,8 +108,8 @@ inline void add_options(CLI::App& app, Config& c) {
   // bonds and scatter
   app.add_option("--intfail", c.intfail, "failed points (of 4) that delete a bond [-]")->check(CLI::Range(1, 4))->capture_default_str();
   app.add_option("--bond-curve", c.bond_curve,
-                 "the bonds' normalized load curve: knee (the paper's tabulated curve with A_TSLC = 0.2683) or "
-                 "exponential (an exponential tail of the same area)")
+                 "the bonds' normalized load curve: exponential (a linear rise and an exponential tail) or knee (the "
+                 "paper's tabulated form, a knee at lambda = 0.1), both of area A_TSLC = 0.2683 and in series with the bulk")
       ->check(CLI::IsMember({"knee", "exponential"}))->capture_default_str();
   app.add_option("--scatter", c.scatter, "bond strengths scaled by U[1-s, 1+s] [-]")->check(in_range(0, 0.99))->default_str("0 (0.1 with --ensemble)");
   app.add_option("--seed", c.seed, "random seed of the scatter [-] (with --ensemble: the first member's)")

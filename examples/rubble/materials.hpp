@@ -12,10 +12,10 @@
 // The DEM blocks are rigid, so the bond must carry the elasticity of the bulk too: its penalty is
 // the paper's interface stiffness T/(lambda_1 delta^F) in series with the bulk E_r/L over the
 // centre distance L. Folded into the curve, the bulk stretches it by t T L/(E_r delta_I^F):
-//   - the knee (default): the paper's tabulated load curve, (0, 0) (lambda_1, 1) (lambda_2, q)
+//   - the knee: the paper's tabulated load curve, (0, 0) (lambda_1, 1) (lambda_2, q)
 //     (1, 0) with lambda_2 = 0.1 and the area A_TSLC, each point moved by t_k T L/(E_r delta_I^F).
 //     The bulk returns on unloading what it took, so the area stays A_TSLC exactly;
-//   - the exponential: linear up to lambda_1,eff = lambda_1 + T L/(E_r delta_I^F), then an
+//   - the exponential (default): linear up to lambda_1,eff = lambda_1 + T L/(E_r delta_I^F), then an
 //     exponential tail re-fitted to the area A_TSLC.
 // Either way G and delta^F are the paper's.
 #include "scene_data.hpp"
@@ -75,7 +75,7 @@ template <class T> struct RubbleMaterial {
   T G_II;              ///< [J/m^2]
   T lambda_1;          ///< the paper's onset of damage (Table 9) [-]
   T area;              ///< A_TSLC [-]
-  bool exponential = false; ///< the bond curve's shape: an exponential tail instead of the paper's knee
+  bool knee = false;   ///< the bond curve's shape: the paper's tabulated knee instead of the exponential tail
   T xmu;               ///< XMU [-] of eq 9 (section 3.1: 1)
   FrictionCoefficients<T> ice_ice;       ///< Table 6 set with the simulation's D_c
   FrictionCoefficients<T> ice_structure; ///< section 4.2: 0.1, 0.05, 0.02
@@ -126,7 +126,7 @@ template <class T> struct RubbleMaterial {
   /// the knee lambda_2 - lambda_1 past the peak, its height re-fitted to the area.
   BondCurve<T> bond_curve(T distance, T G_scale = T(1)) const {
     const T onset = bond_onset(distance, G_scale);
-    if (exponential) return BondCurve<T>(ExponentialTslc<T>::with_area(onset, area));
+    if (!knee) return BondCurve<T>(ExponentialTslc<T>::with_area(onset, area));
     const T lambda_2 = T(paper_tslc_knee);
     const auto knee = TabulatedTslc<T>::knee_with_area(lambda_1, lambda_2, area);
     const T bulk = onset - lambda_1, q = knee.tractions()[2];

@@ -132,7 +132,7 @@ template <class T> Rubble<T> make_scene(const Config& c) {
   opt.scatter = T(c.scatter);
   opt.seed = c.seed;
   RubbleMaterial<T> mat = RubbleMaterial<T>::from(*find_simulation(c.sim));
-  mat.exponential = c.bond_curve == "exponential";
+  mat.knee = c.bond_curve == "knee";
   return Rubble<T>(make_field(spec), mat, opt);
 }
 

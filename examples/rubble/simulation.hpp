@@ -82,8 +82,10 @@ template <class T> struct BondState {
   int face = -1;
   std::array<CohesiveState<T>, 4> point{};
   std::array<T, 4> closure{T(0), T(0), T(0), T(0)}; ///< plastic normal closure of each point (<= 0) [m]
+  std::array<T, 4> secant{};    ///< law.secant(point[q].lambda_max) [-], kept with it (bonds.hpp)
   T dissipated = T(0); ///< this step [J]
   T crushed = T(0);    ///< this step: plastic work of compression [J]
+  bool lanes = false;  ///< this step took the bond's 4 points at once (bonds.hpp, rising_points)
   // the work book (RunOptions::work_book), after what every step touches
   T work = T(0);       ///< this step: force times separation increment [J]
   std::array<Vec3<T>, 4> last{Vec3<T>::Zero(), Vec3<T>::Zero(), Vec3<T>::Zero(), Vec3<T>::Zero()}; ///< separation at the previous step [m]

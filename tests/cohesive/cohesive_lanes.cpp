@@ -1,6 +1,6 @@
-// CohesiveLaw::update_rising, W points at once on the curve's linear rise, against update() point
-// by point; each curve's rise_end(); update() at separations far from a physical size, where it
-// leaves its unscaled path.
+// CohesiveLaw::update_rising and update_secant, W points at once on the curve's linear rise (and
+// inside lambda_max), against update() point by point; each curve's rise_end(); update() at
+// separations far from a physical size, where it leaves its unscaled path.
 #include "support.hpp"
 
 #include <icefrac/cohesive/cohesive_law.hpp>
@@ -216,6 +216,65 @@ TEMPLATE_TEST_CASE("update_rising refuses, writing nothing, when one lane leaves
       // pure closing: no direction to normalize (update() takes the scaled path's zero direction)
       refuses(k, Vec3<T>(T(0), T(0), -std::abs(d[2]) - law.delta_I_F() * end / T(4)), h, "pure closing, zero shear");
     }
+  });
+}
+
+TEMPLATE_TEST_CASE("update_secant equals update() lane by lane, bit for bit, on the rise and inside lambda_max",
+                   "[cohesive][lanes]", float, double) {
+  using T = TestType;
+  Uniform u(20261225);
+  for_each_law<T>([&](const auto& law) {
+    const T end = law.curve().rise_end();
+    int accepted = 0, refused = 0;
+    const auto group = [&]<int W>() {
+      std::array<Vec3<T>, W> d;
+      std::array<T, W> history;
+      bool any_damaged = false; // a lane whose lambda_max grows beyond the rise
+      for (int k = 0; k < W; ++k) {
+        // a third of the lanes on the rise, the others damaged up to 0.9 and reloaded to at
+        // most 1.1 times their lambda_max (so about one lane in eleven is damaged further)
+        const T h = u() < 0.33 ? T(u()) * end : end + T(u(0.01, 1)) * (T(0.9) - end);
+        history[std::size_t(k)] = h;
+        d[std::size_t(k)] = separation_at(law, u, T(u(1e-3, 1.1)) * std::max(h, end));
+        any_damaged = any_damaged || law.update(CohesiveState<T>{h, false}, d[std::size_t(k)]).state.lambda_max > std::max(h, end);
+      }
+      std::array<Lanes<T, W>, 3> sep, traction;
+      Lanes<T, W> lmax, secant;
+      for (int k = 0; k < W; ++k) {
+        for (int c = 0; c < 3; ++c) sep[std::size_t(c)][k] = d[std::size_t(k)][c];
+        lmax[k] = history[std::size_t(k)];
+        secant[k] = law.secant(history[std::size_t(k)]);
+      }
+      for (auto& t : traction) t.setConstant(T(-12345)); // a sentinel a refusal must leave
+      const auto lmax_before = lmax;
+      const auto traction_before = traction;
+      const bool taken = law.update_secant(lmax, secant, sep, traction);
+      CHECK(taken == !any_damaged); // finite, in the direct range: only further damage refuses
+      if (!taken) {
+        CHECK(same_bits(lmax, lmax_before));
+        CHECK(same_bits(traction, traction_before));
+        ++refused;
+        return;
+      }
+      ++accepted;
+      for (int k = 0; k < W; ++k) {
+        const auto r = law.update(CohesiveState<T>{history[std::size_t(k)], false}, d[std::size_t(k)]);
+        INFO("lane " << k << " of " << W << std::hexfloat << ", lambda_max " << history[std::size_t(k)]);
+        REQUIRE(r.status == Status::ok);
+        REQUIRE(r.dissipated == T(0)); // nothing dissipated: update() agrees no damage was done
+        REQUIRE(traction[0][k] == r.traction[0]);
+        REQUIRE(traction[1][k] == r.traction[1]);
+        REQUIRE(traction[2][k] == r.traction[2]);
+        REQUIRE(lmax[k] == r.state.lambda_max);
+        REQUIRE(law.secant(lmax[k]) == (lmax[k] <= end ? law.secant(T(0)) : secant[k])); // the kept secant stays valid
+      }
+    };
+    for (int g = 0; g < 96; ++g) {
+      group.template operator()<4>();
+      group.template operator()<8>();
+    }
+    CHECK(accepted >= 40);
+    CHECK(refused >= 10);
   });
 }
 

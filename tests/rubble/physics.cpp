@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <memory>
+#include <type_traits>
 #include <vector>
 
 using namespace icefrac;
@@ -377,6 +378,7 @@ TEMPLATE_TEST_CASE("a bond on its rise pulls with k A delta, the sum of its four
 
 TEMPLATE_TEST_CASE("a bond's 4 points at once give the forces and moments of the point-by-point path", "[rubble][bond]",
                    float, double) {
+  // on the rise, then damaged beyond it (point by point in both runs), then back inside lambda_max
   using T = TestType;
   const T b = T(0.5);
   const auto m = material<T>();
@@ -400,31 +402,47 @@ TEMPLATE_TEST_CASE("a bond's 4 points at once give the forces and moments of the
     const auto& law = runs[0]->law(0);
     const T reach = law.curve().rise_end() * std::min(law.delta_I_F(), law.delta_II_F()) / T(8); // [m]: every point well on the rise
     for (Rubble<T>* r : runs) {
-      auto& p = r->particles();
-      p.prescribe(0, Vec3<T>::Zero());
-      p.prescribe(1, Vec3<T>::Zero());
-      p.position[1] += reach * dir.cast<T>();
-      p.orientation[1] = Eigen::Quaternion<T>(Eigen::AngleAxis<T>(T(reach / b), axis.cast<T>()));
-      r->step();
+      r->particles().prescribe(0, Vec3<T>::Zero());
+      r->particles().prescribe(1, Vec3<T>::Zero());
     }
-    INFO("case " << c);
-    const auto& lanes = runs[0]->particles();
-    const auto& points = runs[1]->particles();
-    // the same point forces, summed in another order ((F0 + F2) + (F1 + F3) against (F0 + F1) +
-    // (F2 + F3)): a few roundings of the largest point force, which is below k A/4 times the
-    // largest point separation; the moments their arms (b/2) times that
-    const T F = std::max(law.normal_stiffness(), law.shear_stiffness()) * runs[0]->field().faces.front().area * T(2) * reach;
-    for (std::size_t q = 0; q < 2; ++q) {
-      CHECK((lanes.force[q] - points.force[q]).cwiseAbs().maxCoeff() <= T(8) * test::eps<T> * F);
-      CHECK((lanes.torque[q] - points.torque[q]).cwiseAbs().maxCoeff() <= T(8) * test::eps<T> * F * b);
-    }
-    // and the same histories: on the rise lambda_max is this step's lambda (bit for bit: the
-    // cohesive lanes test; here to a few roundings)
-    for (std::size_t k = 0; k < 4; ++k) {
-      const T a = runs[0]->bond_list().state[0].point[k].lambda_max, e = runs[1]->bond_list().state[0].point[k].lambda_max;
-      CHECK(a > T(0));
-      CHECK(a < law.curve().rise_end()); // so the lanes were taken
-      CHECK(a == Approx(e).epsilon(8 * test::eps<T>));
-    }
+    // block 1 at `scale` times the reach from its place, turned by as much
+    const auto pose = [&](T scale, bool lanes_expected, const char* what) {
+      INFO("case " << c << ", " << what);
+      for (Rubble<T>* r : runs) {
+        auto& p = r->particles();
+        p.position[1] = Vec3<T>(b / 2, T(0), T(0)) + scale * reach * dir.cast<T>();
+        p.orientation[1] = Eigen::Quaternion<T>(Eigen::AngleAxis<T>(T(scale * reach / b), axis.cast<T>()));
+        r->step();
+      }
+      REQUIRE(runs[0]->bond_list().state[0].lanes == lanes_expected);
+      REQUIRE(!runs[1]->bond_list().state[0].lanes);
+      const auto& lanes = runs[0]->particles();
+      const auto& points = runs[1]->particles();
+      // the same operations in the same order: bit for bit in double. In float the lanes' dot
+      // products are summed (x + y) + z where Eigen's Vector3f sums x + (y + z): a few roundings
+      // of the largest point force (below k A/4 times the largest point separation), the moments
+      // their arms (b/2) times that
+      const T F = std::max(law.normal_stiffness(), law.shear_stiffness()) * runs[0]->field().faces.front().area * T(2) *
+                  scale * reach;
+      for (std::size_t q = 0; q < 2; ++q) {
+        if constexpr (std::is_same_v<T, double>) {
+          CHECK(lanes.force[q] == points.force[q]);
+          CHECK(lanes.torque[q] == points.torque[q]);
+        }
+        CHECK((lanes.force[q] - points.force[q]).cwiseAbs().maxCoeff() <= T(8) * test::eps<T> * F);
+        CHECK((lanes.torque[q] - points.torque[q]).cwiseAbs().maxCoeff() <= T(8) * test::eps<T> * F * b);
+      }
+      for (std::size_t k = 0; k < 4; ++k) {
+        const T a = runs[0]->bond_list().state[0].point[k].lambda_max, e = runs[1]->bond_list().state[0].point[k].lambda_max;
+        CHECK(a > T(0));
+        CHECK(a == Approx(e).epsilon(8 * test::eps<T>));
+      }
+    };
+    pose(T(1), true, "on the rise");
+    pose(T(24), false, "damaged beyond the rise"); // lambda about 3 rise_end
+    pose(T(12), true, "back inside lambda_max");
+    int damaged = 0; // so the lanes took secants, not only the rise
+    for (std::size_t k = 0; k < 4; ++k) damaged += runs[0]->bond_list().state[0].point[k].lambda_max > law.curve().rise_end();
+    CHECK(damaged >= 2);
   }
 }

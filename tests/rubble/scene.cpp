@@ -57,6 +57,7 @@ TEMPLATE_TEST_CASE("sim 1-1 reproduces seed 001 Table 9 (event 1 column)", "[rub
 TEMPLATE_TEST_CASE("the bond's knee curve is the paper's load curve in series with the bulk", "[rubble][material]", float, double) {
   using T = TestType;
   auto m = RubbleMaterial<T>::from(*find_simulation("1-1"));
+  m.knee = true;
   const auto paper = TabulatedTslc<T>::knee_with_area(m.lambda_1, T(paper_tslc_knee), m.area);
   const T q = paper.tractions()[2];
   for (T distance : {T(0.2), T(0.76), T(1.52)}) {
@@ -75,7 +76,7 @@ TEMPLATE_TEST_CASE("the bond's knee curve is the paper's load curve in series wi
   CHECK(c.area() == Approx(paper_tslc_area).epsilon(64 * test::eps<T>));
   CHECK(c.value(c.onset() + T(paper_tslc_knee) - m.lambda_1) < q);
   // the exponential shape: the same onset and area (the tail fitted by bisection in double)
-  m.exponential = true;
+  m.knee = false;
   const auto e = m.bond_curve(T(0.2));
   REQUIRE(!e.tabulated());
   CHECK(e.onset() == m.bond_onset(T(0.2)));

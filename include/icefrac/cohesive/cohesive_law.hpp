@@ -322,7 +322,7 @@ public:
       return r;
     }
     const bool rising = lmax <= rise_end_; // on the curve's linear rise: secant t'(0), no dissipation
-    const T s = rising ? slope0_ : (lmax > T(0) ? curve_.value(lmax) / lmax : slope0_); // secant of the curve
+    const T s = secant(lmax);
     const T kI = modes_.normal_strength * s * iL.normal, kII = modes_.shear_strength * s * iL.shear;
     r.traction[0] = kII * separation[0];
     r.traction[1] = kII * separation[1];
@@ -372,6 +372,54 @@ public:
                         .all();
     if (!ok) return false;
     const V kI = modes_.normal_strength * slope0_ * iL.normal, kII = modes_.shear_strength * slope0_ * iL.shear;
+    traction[0] = kII * d1;
+    traction[1] = kII * d2;
+    traction[2] = (d3 > T(0)).select(kI * d3, penalty_ * d3);
+    lambda_max = lmax;
+    return true;
+  }
+
+  /// t(lambda_max)/lambda_max [-], the secant of the curve that update() unloads and reloads
+  /// along: t'(0) on the rise (and at lambda_max = 0).
+  T secant(T lambda_max) const noexcept {
+    if (lambda_max <= rise_end_) return slope0_;
+    return lambda_max > T(0) ? curve_.value(lambda_max) / lambda_max : slope0_;
+  }
+
+  /// update_rising() widened to every point whose step dissipates nothing: on the curve's linear
+  /// rise, or back inside its damage surface (lambda <= lambda_max), unloading or reloading along
+  /// its secant. secant[l] is secant(lambda_max[l]), which the caller keeps with the state: so
+  /// the curve is not evaluated, and after the first damage of a scene (when most points sit a
+  /// little beyond the rise, inside their lambda_max) the points still go W at a time. Point by
+  /// point the tractions and lambda_max of update(). The caller passes points that have not
+  /// failed; false, with nothing written, when a point is damaged further beyond the rise, or has
+  /// a separation out of the unscaled range or not finite (update() then does each point).
+  template <int W>
+    requires HasLinearRise<Curve> &&
+             requires(const Mix m, const Eigen::Array<T, W, 1>& c) { m.inverse_lengths(CohesiveModes<T>{}, c, c); }
+  [[gnu::always_inline]] bool update_secant(Eigen::Array<T, W, 1>& lambda_max, const Eigen::Array<T, W, 1>& secant,
+                                            const std::array<Eigen::Array<T, W, 1>, 3>& separation,
+                                            std::array<Eigen::Array<T, W, 1>, 3>& traction) const noexcept {
+    using V = Eigen::Array<T, W, 1>;
+    const V& d1 = separation[0];
+    const V& d2 = separation[1];
+    const V& d3 = separation[2];
+    const V dI = d3.max(T(0));
+    const V largest = dI.max(d1.abs()).max(d2.abs());
+    const V a2 = dI * dI, b2 = d1 * d1 + d2 * d2;
+    const V inv_n2 = (a2 + b2).inverse();
+    const UltimateLengths<V> iL = mix_.inverse_lengths(modes_, V(a2 * inv_n2), V(b2 * inv_n2));
+    const V q2 = a2 * iL.normal * iL.normal + b2 * iL.shear * iL.shear;
+    const V lambda = detail::exact_sqrt(q2);
+    const V lmax = (lambda > lambda_max).select(lambda, lambda_max);
+    const auto rising = lmax <= rise_end_;
+    const bool ok = ((largest >= direct_min) && (largest <= direct_max) && (d3.abs() <= direct_max) &&
+                     (q2 >= std::numeric_limits<T>::min()) && (q2 <= std::numeric_limits<T>::max()) &&
+                     (lambda_max >= T(0)) && (lambda_max < T(1)) && (rising || (lambda <= lambda_max)))
+                        .all();
+    if (!ok) return false;
+    const V s = rising.select(V::Constant(slope0_), secant);
+    const V kI = modes_.normal_strength * s * iL.normal, kII = modes_.shear_strength * s * iL.shear;
     traction[0] = kII * d1;
     traction[1] = kII * d2;
     traction[2] = (d3 > T(0)).select(kI * d3, penalty_ * d3);
