@@ -22,7 +22,7 @@ template <class T> void Rubble<T>::rotations() {
 /// as the point-by-point path, bit for bit in double. Returns false, changing nothing, for any other
 /// bond (and with the work book, which needs each point's force).
 template <class T>
-bool Rubble<T>::rising_points(BondState<T>& s, const BondGeometry<T>& g, const BondLaw<T>& law,
+bool Rubble<T>::points_at_once(BondState<T>& s, const BondGeometry<T>& g, const BondLaw<T>& law,
                               const std::array<Vec3<T>, 3>& frame, const std::array<Vec3<T>, 3>& offsets, Vec3<T>& total,
                               Vec3<T>& fu, Vec3<T>& fv) const noexcept {
   using V = Eigen::Array<T, 4, 1>;
@@ -90,7 +90,7 @@ template <class T> void Rubble<T>::bond_forces() {
     // sum F_q, sum su F_q, sum sv F_q over the points: the force and what the moment needs
     Vec3<T> total, fu, fv;
     int failed = 0;
-    s.lanes = rising_points(s, g, law, {n, t1, t2}, {d0, du, dv}, total, fu, fv);
+    s.lanes = points_at_once(s, g, law, {n, t1, t2}, {d0, du, dv}, total, fu, fv);
     if (!s.lanes) {
       // point q at separation d: its force on i (j feels the opposite), zero when it has failed
       const auto point = [&](int q, const Vec3<T>& d) -> Vec3<T> {

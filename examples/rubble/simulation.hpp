@@ -85,7 +85,7 @@ template <class T> struct BondState {
   std::array<T, 4> secant{};    ///< law.secant(point[q].lambda_max) [-], kept with it (bonds.hpp)
   T dissipated = T(0); ///< this step [J]
   T crushed = T(0);    ///< this step: plastic work of compression [J]
-  bool lanes = false;  ///< this step took the bond's 4 points at once (bonds.hpp, rising_points)
+  bool lanes = false;  ///< this step took the bond's 4 points at once (bonds.hpp, points_at_once)
   // the work book (RunOptions::work_book), after what every step touches
   T work = T(0);       ///< this step: force times separation increment [J]
   std::array<Vec3<T>, 4> last{Vec3<T>::Zero(), Vec3<T>::Zero(), Vec3<T>::Zero(), Vec3<T>::Zero()}; ///< separation at the previous step [m]
@@ -212,7 +212,7 @@ private:
   // bonds.hpp
   void rotations();
   void bond_forces();
-  bool rising_points(BondState<T>& s, const BondGeometry<T>& g, const BondLaw<T>& law, const std::array<Vec3<T>, 3>& frame,
+  bool points_at_once(BondState<T>& s, const BondGeometry<T>& g, const BondLaw<T>& law, const std::array<Vec3<T>, 3>& frame,
                      const std::array<Vec3<T>, 3>& offsets, Vec3<T>& total, Vec3<T>& fu, Vec3<T>& fv) const noexcept;
   // block_contacts.hpp
   void contact_forces();
