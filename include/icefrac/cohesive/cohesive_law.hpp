@@ -412,17 +412,23 @@ public:
     const V q2 = a2 * iL.normal * iL.normal + b2 * iL.shear * iL.shear;
     const V lambda = detail::exact_sqrt(q2);
     const V lmax = (lambda > lambda_max).select(lambda, lambda_max);
+    const bool in_range = ((largest >= direct_min) && (largest <= direct_max) && (d3.abs() <= direct_max) &&
+                           (q2 >= std::numeric_limits<T>::min()) && (q2 <= std::numeric_limits<T>::max()) &&
+                           (lambda_max >= T(0)))
+                              .all();
+    if (!in_range) return false;
     const auto rising = lmax <= rise_end_;
-    const bool ok = ((largest >= direct_min) && (largest <= direct_max) && (d3.abs() <= direct_max) &&
-                     (q2 >= std::numeric_limits<T>::min()) && (q2 <= std::numeric_limits<T>::max()) &&
-                     (lambda_max >= T(0)) && (lambda_max < T(1)) && (rising || (lambda <= lambda_max)))
-                        .all();
-    if (!ok) return false;
-    const V s = rising.select(V::Constant(slope0_), secant);
+    const bool all_rising = rising.all(); // a sheet at rest: no secant to select
+    if (!all_rising && !((rising || (lambda <= lambda_max)) && (lambda_max < T(1))).all()) return false;
+    V s = V::Constant(slope0_);
+    if (!all_rising)
+      for (int l = 0; l < W; ++l)
+        if (!rising[l]) s[l] = secant[l];
     const V kI = modes_.normal_strength * s * iL.normal, kII = modes_.shear_strength * s * iL.shear;
     traction[0] = kII * d1;
     traction[1] = kII * d2;
-    traction[2] = (d3 > T(0)).select(kI * d3, penalty_ * d3);
+    const V opening = kI * d3, closing = penalty_ * d3;
+    for (int l = 0; l < W; ++l) traction[2][l] = d3[l] > T(0) ? opening[l] : closing[l]; // (a select GCC 12 calls out of line here)
     lambda_max = lmax;
     return true;
   }
