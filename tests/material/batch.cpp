@@ -6,9 +6,9 @@
 // and out of place (in place with a padded tangent stride), for the sharp surface with the cap
 // (vectorised; also cohesionless), the rounded surface and explicit Euler (scalar), and the
 // elastic law alone. The points include huge stresses, whose J2 overflows in the SIMD check, and
-// tiny ones, whose J2 underflows. The lanes that return to the main Mohr-Coulomb plane are also
-// compared with the scalar update directly, and must take every point whose return is that plane
-// alone.
+// tiny ones, whose J2 underflows. The lanes that return to the main Mohr-Coulomb plane or to one
+// of its edges (or, after it, the cap) are also compared with the scalar update directly, and must
+// take nearly every point whose return is that plane alone or that edge or cap after it.
 #include "support.hpp"
 
 #include <icefrac/elastic/isotropic.hpp>
@@ -213,7 +213,7 @@ TEMPLATE_TEST_CASE("update_batch with one dt for every point and a single point"
   for (int k = 0; k < 6; ++k) CHECK(same_bits(st[k], r.state.stress[k]));
 }
 
-TEMPLATE_TEST_CASE("update_batch main-plane lanes equal the scalar return bit for bit", "[material][batch]", float, double) {
+TEMPLATE_TEST_CASE("update_batch main-plane, edge and cap lanes equal the scalar return bit for bit", "[material][batch]", float, double) {
   using T = TestType;
   using V = std::experimental::native_simd<T>;
   constexpr int W = int(V::size());
@@ -223,50 +223,75 @@ TEMPLATE_TEST_CASE("update_batch main-plane lanes equal the scalar return bit fo
     const auto el = IsotropicElastic<T>::from_young_poisson(T(9.5e9), T(0.3));
     const auto y = WithTensionCutoff(MohrCoulomb<T>(T(0.5e6), deg(T(30))), T(0.6e6));
     const MohrCoulomb<T> shear(T(0.5e6), deg(T(30))); // y's main plane
-    const Material mat(el, Perzyna(y, T(1e-7)));
-    const detail::PlaneLanes<V, 6> c(y, el);
-    REQUIRE(c.usable);
-    std::vector<MaterialState<T>> states;
-    std::vector<Sym6<T>> incs;
-    batch_points<T>(2048, states, incs, y);
-    const T dt = T(1e-3);
-    int taken = 0, one_plane = 0, wrong = 0, taken_other = 0;
-    for (std::size_t i0 = 0; i0 + W <= states.size(); i0 += W) {
-      V trial[6], pe[6], eq, sig[6], pe_new[6], eq_new, diss;
-      typename V::mask_type candidates(true);
-      bool main_violated[W];
-      for (int l = 0; l < W; ++l) {
-        const auto& s = states[i0 + l];
-        const Sym6<T> t = s.stress + el.stress_increment(incs[i0 + l]);
-        for (int k = 0; k < 6; ++k) {
-          trial[k][l] = t[k];
-          pe[k][l] = s.plastic_strain[k];
+    const Mat3<T> De = detail::principal_stiffness(el.bulk(), el.shear());
+    auto check = [&](const auto& inel, const char* what) {
+      INFO(what);
+      const Material mat(el, inel);
+      const detail::PlaneLanes<V, 6> c(y, el);
+      REQUIRE(c.usable);
+      REQUIRE(c.edge[0].usable);
+      REQUIRE(c.edge[1].usable);
+      REQUIRE(c.cap_usable);
+      std::vector<MaterialState<T>> states;
+      std::vector<Sym6<T>> incs;
+      batch_points<T>(4096, states, incs, y);
+      const T dt = T(1e-3);
+      const T eta = inel.eta(dt);
+      int taken = 0, one_plane = 0, second = 0, taken_second = 0, wrong = 0, taken_other = 0, wrong_kind = 0;
+      for (std::size_t i0 = 0; i0 + W <= states.size(); i0 += W) {
+        V trial[6], pe[6], eq, sig[6], pe_new[6], eq_new, diss;
+        typename V::mask_type candidates(true), seconds(true);
+        bool main_violated[W];
+        Sym6<T> trials[W];
+        for (int l = 0; l < W; ++l) {
+          const auto& s = states[i0 + l];
+          const Sym6<T> t = s.stress + el.stress_increment(incs[i0 + l]);
+          trials[l] = t;
+          for (int k = 0; k < 6; ++k) {
+            trial[k][l] = t[k];
+            pe[k][l] = s.plastic_strain[k];
+          }
+          eq[l] = s.equivalent_plastic_strain;
+          candidates[l] = t.allFinite() && s.plastic_strain.allFinite() && std::isfinite(s.equivalent_plastic_strain);
+          main_violated[l] = candidates[l] && shear.principal_value(principal_values(t)) > T(0);
         }
-        eq[l] = s.equivalent_plastic_strain;
-        candidates[l] = t.allFinite() && s.plastic_strain.allFinite() && std::isfinite(s.equivalent_plastic_strain);
-        main_violated[l] = candidates[l] && shear.principal_value(principal_values(t)) > T(0);
+        const auto take = detail::plane_lanes(c, candidates, trial, V(eta), pe, eq, sig, pe_new, eq_new, diss, &seconds);
+        for (int l = 0; l < W; ++l) {
+          if (!candidates[l]) continue;
+          const auto r = mat.update(states[i0 + l], incs[i0 + l], dt);
+          // the set the scalar return ends on, and how it got there
+          unsigned active = 0u;
+          if (main_violated[l] && r.plastic && r.status == Status::ok) {
+            const auto ret = detail::return_to_mohr_coulomb(y, inel, principal(trials[l]).values, De, eta, false);
+            active = ret.work.newton_iterations == 0 ? ret.active : 0u;
+          }
+          const bool main_plane = active == 1u && r.work.active_sets == 1 && r.work.newton_iterations == 0;
+          // the second set tried: an edge after the main plane, or the sigma_1 cap
+          const bool on_second = (active == 3u || active == 5u || active == 8u) && r.work.active_sets == 2 && r.work.newton_iterations == 0;
+          one_plane += main_plane;
+          second += on_second;
+          if (!take[l]) continue;
+          ++taken;
+          taken_second += on_second;
+          taken_other += !main_plane && !on_second;
+          wrong_kind += bool(seconds[l]) != on_second; // update_batch's UpdateWork follows from it
+          bool same = same_bits(eq_new[l], r.state.equivalent_plastic_strain) && same_bits(diss[l], r.dissipation);
+          for (int k = 0; k < 6; ++k)
+            same = same && same_bits(sig[k][l], r.state.stress[k]) && same_bits(pe_new[k][l], r.state.plastic_strain[k]);
+          wrong += !same;
+        }
       }
-      const auto take = detail::plane_lanes(c, candidates, trial, V(mat.inelastic().eta(dt)), pe, eq, sig, pe_new, eq_new, diss);
-      for (int l = 0; l < W; ++l) {
-        if (!candidates[l]) continue;
-        const auto r = mat.update(states[i0 + l], incs[i0 + l], dt);
-        // returned to the set the regions start from when the main plane is violated
-        const bool main_plane = main_violated[l] && r.plastic && r.status == Status::ok && r.work.active_sets == 1 && r.work.newton_iterations == 0;
-        one_plane += main_plane;
-        if (!take[l]) continue;
-        ++taken;
-        taken_other += !main_plane;
-        bool same = same_bits(eq_new[l], r.state.equivalent_plastic_strain) && same_bits(diss[l], r.dissipation);
-        for (int k = 0; k < 6; ++k)
-          same = same && same_bits(sig[k][l], r.state.stress[k]) && same_bits(pe_new[k][l], r.state.plastic_strain[k]);
-        wrong += !same;
-      }
-    }
-    CHECK(wrong == 0);
-    CHECK(taken_other == 0);
-    // the lanes take nearly every point that returns to the main plane alone (not those at
-    // principal()'s rare branches)
-    CHECK(taken > 100);
-    CHECK(taken >= one_plane * 9 / 10);
+      CHECK(wrong == 0);
+      CHECK(taken_other == 0);
+      CHECK(wrong_kind == 0);
+      // the lanes take nearly every point that returns to the main plane alone or, after it, to an
+      // edge or the cap (not those at principal()'s rare branches)
+      CHECK(taken - taken_second > 200);
+      CHECK(taken - taken_second >= one_plane * 9 / 10);
+      CHECK(taken_second > 100);
+      CHECK(taken_second >= second * 9 / 10);
+    };
+    check(Perzyna(y, T(1e-7)), "Perzyna");
+    check(RateIndependent(y), "rate independent");
   }
 }

@@ -10,7 +10,7 @@
 // below -tol, tol far above the rounding of either path's F; every other lane (plastic, near the
 // surface, near a Lode corner where the closed form deflates, non-finite, explicit integrators,
 // rounded surfaces) runs the scalar update, except the plastic lanes that return to the main
-// plane of the sharp Mohr-Coulomb pyramid alone, which stay in lanes without the tangent where
+// plane of the sharp Mohr-Coulomb pyramid or to one of its edges, which stay in lanes without the tangent where
 // the vectors hold 4 lanes or more (material/batch_plane.hpp). So every result is the scalar path's, bit for bit: lanes compute
 // with the scalar operation sequence (tests/material/batch.cpp).
 // Per block of 64 points, a SIMD pass writes every lane as elastic and marks the others, then a
@@ -293,7 +293,7 @@ void update_batch(const Material<Elastic, Inelastic, Integrator>& mat, std::size
       if constexpr (is_elastic_only) return detail::BatchPlanes<V, 0>(0);
       else return detail::BatchPlanes<V, np>(mat.inelastic().yield());
     }();
-    // the return to the main plane in lanes: not with the tangent (those lanes run the scalar update)
+    // the return to the main plane or an edge in lanes: not with the tangent (those lanes run the scalar update)
     constexpr bool plane_lanes = detail::batch_plane_lanes<Elastic, Inelastic, Integrator>();
     const auto plane_consts = [&] {
       if constexpr (plane_lanes) return detail::PlaneLanes<V, np>(mat.inelastic().yield(), mat.elastic());
@@ -384,14 +384,14 @@ void update_batch(const Material<Elastic, Inelastic, Integrator>& mat, std::size
         if constexpr (!is_elastic_only) {
           if (!rate_elastic && stdx::any_of(elastic)) elastic = elastic && detail::batch_elastic(planes, trial, stress_magnitude);
         }
-        // lanes returned to the main plane: their stress replaces the trial, their plastic strain the input's
-        Mask plane = Mask(false);
+        // lanes returned to the main plane or an edge: their stress replaces the trial, their plastic strain the input's
+        Mask plane = Mask(false), edge = Mask(false);
         V plane_diss(T(0));
         if constexpr (plane_lanes) {
           const Mask candidates = finite && !elastic;
           if (plane_usable && stdx::any_of(candidates)) {
             V sig[6], pe_new[6], eq_new, diss;
-            plane = detail::plane_lanes(plane_consts, candidates, trial, eta, pe, eq, sig, pe_new, eq_new, diss);
+            plane = detail::plane_lanes(plane_consts, candidates, trial, eta, pe, eq, sig, pe_new, eq_new, diss, &edge);
             if (stdx::any_of(plane)) {
               stdx::where(plane, plane_diss) = diss;
               for (int k = 0; k < 6; ++k) {
@@ -422,7 +422,8 @@ void update_batch(const Material<Elastic, Inelastic, Integrator>& mat, std::size
         if (stdx::any_of(plane))
           for (int l = 0; l < W; ++l)
             if (plane[l]) {
-              if (work_out) work_out[i + std::size_t(l)] = UpdateWork{1, 0, 0}; // one active set, no Newton step
+              // one active set (the main plane) or two (it, then an edge) tried, no Newton step
+              if (work_out) work_out[i + std::size_t(l)] = UpdateWork{edge[l] ? 2 : 1, 0, 0};
               if (plastic_out) plastic_out[i + std::size_t(l)] = true;
             }
         if (tangent_out)
