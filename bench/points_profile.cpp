@@ -3,6 +3,8 @@
 //   cmake --build build/release --target icefrac-points-profile   (points_profile below is that binary)
 //   bench/points_profile.sh build/release/bench/icefrac-points-profile    (callgrind: instructions per point of each variant)
 //     (eigen_floor: the trial, the cone check, principal() and the rebuild alone, the sharp update's floor)
+//   bench/points_profile.sh build/release/bench/icefrac-points-profile stage0 stage6 stage1 stage2 stage3 stage4 stage5
+//     (the sharp update in stages, run_stage below; rstage<k>: the rounded one)
 //   taskset -c 1 ./points_profile time             (ns per point and the ratio to computeDirect, one run)
 //   ./points_profile hist                           (Newton iterations of the rounded return per plastic point)
 // The batch is bench_material.cpp's (mc_batch, 1024 points: 40 % elastic, 30 % plastic, 30 % corners),
@@ -60,6 +62,57 @@ template <class Y, class E> __attribute__((noinline)) void run_eigen_floor(const
   sink = acc;
 }
 
+/// The sharp (or rounded) update in stages, each variant `stage<k>` one stage more than the one
+/// before it, so that callgrind's difference of two is what that stage costs per batch point:
+///   0 the trial stress and the cone check (ImplicitReturn's first elastic exit)
+///   6 0 plus principal_values (no directions) and the yield check at them
+///   1 0 plus principal() with directions and the yield check (the second elastic exit)
+///   2 1 plus the return in principal space (the region tests and the closed-form solves)
+///   3 2 plus the rebuild from_principal, the plastic strain and the dissipation (the update
+///     without Material's input and output checks)
+///   4 2 with Q, d sigma_p / d sigma_tr_p (the return that the tangent needs)
+///   5 4 plus the rebuild and the spectral tangent P Cp P^T (the update with tangent, unchecked)
+template <int stage, class Y, class I, class E>
+__attribute__((noinline)) void run_stage(const Y& y, const I& inel, const E& el, const bench::McBatch<T>& b) {
+  using traits = yield_traits<Y>;
+  const Mat3<T> De = detail::principal_stiffness(el.bulk(), el.shear());
+  const T eta = inel.eta(T(1e-3));
+  double acc = 0;
+  for (size_t i = 0; i < b.stress.size(); ++i) {
+    const Sym6<T> trial = b.stress[i] + el.stress_increment(b.increment[i]);
+    if (traits::upper_bound(y, trial) <= T(0)) {
+      acc += trial[0];
+      continue;
+    }
+    if constexpr (stage == 0) {
+      acc += trial[1];
+    } else if constexpr (stage == 6) {
+      const Vec3<T> v = principal_values(trial);
+      acc += traits::max_over_parts(y, v) <= T(0) ? trial[0] : v[0];
+    } else {
+      const auto pr = principal(trial);
+      if (traits::max_over_parts(y, pr.values) <= T(0)) {
+        acc += trial[0];
+        continue;
+      }
+      if constexpr (stage == 1) {
+        acc += pr.values[0] + pr.directions(0, 0);
+      } else {
+        const auto ret = detail::frozen_return(y, inel, pr.values, De, eta, stage >= 4);
+        if constexpr (stage == 2) acc += ret.stress[0];
+        else if constexpr (stage == 4) acc += ret.stress[0] + ret.Q(0, 0);
+        else {
+          const Sym6<T> sig = from_principal<T>(ret.stress, pr.directions);
+          const Sym6<T> dep = el.strain_rate(trial - sig);
+          acc += sig[0] + std::sqrt(T(2) / T(3) * dep.squaredNorm()) + sig.dot(dep);
+          if constexpr (stage == 5) acc += detail::spectral_tangent(ret.stress, pr.values, pr.directions, ret.Q, De, el.shear())(0, 0);
+        }
+      }
+    }
+  }
+  sink = acc;
+}
+
 __attribute__((noinline)) void run_compute_direct(const bench::McBatch<T>& b) {
   double acc = 0;
   for (size_t i = 0; i < b.stress.size(); ++i) {
@@ -87,7 +140,25 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(v, "sharp_tangent")) run_material(ms, b, true);
     else if (!std::strcmp(v, "rounded")) run_material(mr, b, false);
     else if (!std::strcmp(v, "rounded_tangent")) run_material(mr, b, true);
-    else return false;
+    else if (!std::strncmp(v, "stage", 5) || !std::strncmp(v, "rstage", 6)) {
+      const bool r = v[0] == 'r';
+      const int k = v[r ? 6 : 5] - '0';
+      auto go = [&](const auto& y) {
+        const auto inel = Perzyna(y, T(1e-7));
+        switch (k) {
+        case 0: run_stage<0>(y, inel, el, b); break;
+        case 1: run_stage<1>(y, inel, el, b); break;
+        case 2: run_stage<2>(y, inel, el, b); break;
+        case 3: run_stage<3>(y, inel, el, b); break;
+        case 4: run_stage<4>(y, inel, el, b); break;
+        case 5: run_stage<5>(y, inel, el, b); break;
+        case 6: run_stage<6>(y, inel, el, b); break;
+        default: return false;
+        }
+        return true;
+      };
+      return r ? go(rounded) : go(sharp);
+    } else return false;
     return true;
   };
   if (variant(what)) return 0;
@@ -117,6 +188,6 @@ int main(int argc, char** argv) {
       if (h[i]) std::printf("%d: %d\n", i, h[i]);
     return 0;
   }
-  std::fprintf(stderr, "usage: %s eigen|eigen_floor|sharp|sharp_tangent|rounded|rounded_tangent|time|hist\n", argv[0]);
+  std::fprintf(stderr, "usage: %s eigen|eigen_floor|sharp|sharp_tangent|rounded|rounded_tangent|stage<k>|rstage<k>|time|hist\n", argv[0]);
   return 2;
 }
