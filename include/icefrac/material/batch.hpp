@@ -10,8 +10,8 @@
 // below -tol, tol far above the rounding of either path's F; every other lane (plastic, near the
 // surface, near a Lode corner where the closed form deflates, non-finite, explicit integrators,
 // rounded surfaces) runs the scalar update, except the plastic lanes that return to the main
-// plane of the sharp Mohr-Coulomb pyramid or to one of its edges, which stay in lanes without the tangent where
-// the vectors hold 4 lanes or more (material/batch_plane.hpp). So every result is the scalar path's, bit for bit: lanes compute
+// plane of the sharp Mohr-Coulomb pyramid, to one of its edges or to the cap after it, which stay
+// in lanes without the tangent (material/batch_plane.hpp). So every result is the scalar path's, bit for bit: lanes compute
 // with the scalar operation sequence (tests/material/batch.cpp).
 // Per block of 64 points, a SIMD pass writes every lane as elastic and marks the others, then a
 // scalar pass overwrites the marked points, read from and written to their arrays directly (no
@@ -76,16 +76,16 @@ template <class Elastic, class Inelastic, class Integrator> constexpr bool batch
   else return !Inelastic::yield_type::has_smooth_part;
 }
 
-/// Whether plastic lanes that return to the main Mohr-Coulomb plane stay in SIMD lanes
-/// (material/batch_plane.hpp): the sharp pyramid, with or without the cap, and Phi = F, at 4
-/// lanes or more. With 2 (double in 16-byte vectors) the lanes cost more than they save: on the
-/// benchmarks' mixed batch 270 of the 573 points the cone leaves are taken, and the pairs where
-/// one point still goes scalar pay twice (docs/performance.md).
+/// Whether plastic lanes that return to the main Mohr-Coulomb plane or an edge stay in SIMD lanes
+/// (material/batch_plane.hpp): the sharp pyramid, with or without the cap, and Phi = F. With the
+/// main plane alone, 2 lanes (double in 16-byte vectors) cost more than they saved; with the
+/// edges and the cap too (444 of the 512 plastic points of the benchmarks' mixed batch return
+/// to one of them by the scalar path's own count) 2 lanes save as well (docs/performance.md).
 template <class Elastic, class Inelastic, class Integrator> constexpr bool batch_plane_lanes() noexcept {
   using T = typename Elastic::scalar_type;
   if constexpr (!batch_vectorised<Elastic, Inelastic, Integrator>() || std::is_void_v<Inelastic>) return false;
   else
-    return principal_lanes_exact && std::experimental::native_simd<T>::size() >= 4 &&
+    return principal_lanes_exact && std::experimental::native_simd<T>::size() >= 2 &&
            has_mohr_coulomb_regions<typename Inelastic::yield_type> && linear_overstress<Inelastic>;
 }
 
