@@ -354,29 +354,7 @@ public:
              requires(const Mix m, const Eigen::Array<T, W, 1>& c) { m.inverse_lengths(CohesiveModes<T>{}, c, c); }
   [[gnu::always_inline]] bool update_rising(Eigen::Array<T, W, 1>& lambda_max, const std::array<Eigen::Array<T, W, 1>, 3>& separation,
                      std::array<Eigen::Array<T, W, 1>, 3>& traction) const noexcept {
-    using V = Eigen::Array<T, W, 1>;
-    const V& d1 = separation[0];
-    const V& d2 = separation[1];
-    const V& d3 = separation[2];
-    const V dI = d3.max(T(0)); // seed 001 eq 10
-    const V largest = dI.max(d1.abs()).max(d2.abs());
-    const V a2 = dI * dI, b2 = d1 * d1 + d2 * d2;
-    const V inv_n2 = (a2 + b2).inverse();
-    const UltimateLengths<V> iL = mix_.inverse_lengths(modes_, V(a2 * inv_n2), V(b2 * inv_n2));
-    const V q2 = a2 * iL.normal * iL.normal + b2 * iL.shear * iL.shear;
-    const V lambda = detail::exact_sqrt(q2);
-    const V lmax = (lambda > lambda_max).select(lambda, lambda_max);
-    const bool ok = ((largest >= direct_min) && (largest <= direct_max) && (d3.abs() <= direct_max) &&
-                     (q2 >= std::numeric_limits<T>::min()) && (q2 <= std::numeric_limits<T>::max()) &&
-                     (lambda_max >= T(0)) && (lmax <= rise_end_))
-                        .all();
-    if (!ok) return false;
-    const V kI = modes_.normal_strength * slope0_ * iL.normal, kII = modes_.shear_strength * slope0_ * iL.shear;
-    traction[0] = kII * d1;
-    traction[1] = kII * d2;
-    traction[2] = (d3 > T(0)).select(kI * d3, penalty_ * d3);
-    lambda_max = lmax;
-    return true;
+    return lanes<false, W>(lambda_max, Eigen::Array<T, W, 1>::Constant(slope0_), separation, traction); // the secant unused
   }
 
   /// t(lambda_max)/lambda_max [-], the secant of the curve that update() unloads and reloads
@@ -400,37 +378,7 @@ public:
   [[gnu::always_inline]] bool update_secant(Eigen::Array<T, W, 1>& lambda_max, const Eigen::Array<T, W, 1>& secant,
                                             const std::array<Eigen::Array<T, W, 1>, 3>& separation,
                                             std::array<Eigen::Array<T, W, 1>, 3>& traction) const noexcept {
-    using V = Eigen::Array<T, W, 1>;
-    const V& d1 = separation[0];
-    const V& d2 = separation[1];
-    const V& d3 = separation[2];
-    const V dI = d3.max(T(0));
-    const V largest = dI.max(d1.abs()).max(d2.abs());
-    const V a2 = dI * dI, b2 = d1 * d1 + d2 * d2;
-    const V inv_n2 = (a2 + b2).inverse();
-    const UltimateLengths<V> iL = mix_.inverse_lengths(modes_, V(a2 * inv_n2), V(b2 * inv_n2));
-    const V q2 = a2 * iL.normal * iL.normal + b2 * iL.shear * iL.shear;
-    const V lambda = detail::exact_sqrt(q2);
-    const V lmax = (lambda > lambda_max).select(lambda, lambda_max);
-    const bool in_range = ((largest >= direct_min) && (largest <= direct_max) && (d3.abs() <= direct_max) &&
-                           (q2 >= std::numeric_limits<T>::min()) && (q2 <= std::numeric_limits<T>::max()) &&
-                           (lambda_max >= T(0)))
-                              .all();
-    if (!in_range) return false;
-    const auto rising = lmax <= rise_end_;
-    const bool all_rising = rising.all(); // a sheet at rest: no secant to select
-    if (!all_rising && !((rising || (lambda <= lambda_max)) && (lambda_max < T(1))).all()) return false;
-    V s = V::Constant(slope0_);
-    if (!all_rising)
-      for (int l = 0; l < W; ++l)
-        if (!rising[l]) s[l] = secant[l];
-    const V kI = modes_.normal_strength * s * iL.normal, kII = modes_.shear_strength * s * iL.shear;
-    traction[0] = kII * d1;
-    traction[1] = kII * d2;
-    const V opening = kI * d3, closing = penalty_ * d3;
-    for (int l = 0; l < W; ++l) traction[2][l] = d3[l] > T(0) ? opening[l] : closing[l]; // (a select GCC 12 calls out of line here)
-    lambda_max = lmax;
-    return true;
+    return lanes<true, W>(lambda_max, secant, separation, traction);
   }
 
   /// update() for a bond of mid-plane area [m^2] >= 0: force = area * traction [N], energies [J].
@@ -460,6 +408,44 @@ public:
   }
 
 private:
+  // update_rising (Inside false) and update_secant (true): update()'s operations on W lanes
+  template <bool Inside, int W>
+  [[gnu::always_inline]] bool lanes(Eigen::Array<T, W, 1>& lambda_max, const Eigen::Array<T, W, 1>& secant,
+                                    const std::array<Eigen::Array<T, W, 1>, 3>& separation,
+                                    std::array<Eigen::Array<T, W, 1>, 3>& traction) const noexcept {
+    using V = Eigen::Array<T, W, 1>;
+    const V& d1 = separation[0];
+    const V& d2 = separation[1];
+    const V& d3 = separation[2];
+    const V dI = d3.max(T(0)); // seed 001 eq 10
+    const V largest = dI.max(d1.abs()).max(d2.abs());
+    const V a2 = dI * dI, b2 = d1 * d1 + d2 * d2;
+    const V inv_n2 = (a2 + b2).inverse();
+    const UltimateLengths<V> iL = mix_.inverse_lengths(modes_, V(a2 * inv_n2), V(b2 * inv_n2));
+    const V q2 = a2 * iL.normal * iL.normal + b2 * iL.shear * iL.shear;
+    const V lambda = detail::exact_sqrt(q2);
+    const V lmax = (lambda > lambda_max).select(lambda, lambda_max);
+    const bool in_range = ((largest >= direct_min) && (largest <= direct_max) && (d3.abs() <= direct_max) &&
+                           (q2 >= std::numeric_limits<T>::min()) && (q2 <= std::numeric_limits<T>::max()) &&
+                           (lambda_max >= T(0)))
+                              .all();
+    if (!in_range) return false;
+    const auto rising = lmax <= rise_end_;
+    const bool all_rising = rising.all(); // a sheet at rest: no secant to select
+    if (!all_rising && !(Inside && ((rising || (lambda <= lambda_max)) && (lambda_max < T(1))).all())) return false;
+    V s = V::Constant(slope0_);
+    if (!all_rising)
+      for (int l = 0; l < W; ++l)
+        if (!rising[l]) s[l] = secant[l];
+    const V kI = modes_.normal_strength * s * iL.normal, kII = modes_.shear_strength * s * iL.shear;
+    traction[0] = kII * d1;
+    traction[1] = kII * d2;
+    const V opening = kI * d3, closing = penalty_ * d3;
+    for (int l = 0; l < W; ++l) traction[2][l] = d3[l] > T(0) ? opening[l] : closing[l]; // (a select GCC 12 calls out of line here)
+    lambda_max = lmax;
+    return true;
+  }
+
   // separations [m] whose squares are normal numbers; lambda is then computed unscaled unless
   // its square still leaves the normal range (checked)
   static constexpr T direct_min = sizeof(T) >= sizeof(double) ? T(1e-100) : T(1e-12);
