@@ -91,11 +91,15 @@ add_test(NAME "docs: the doc-block test refuses a broken block"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_doc_blocks_refuse.cmake)
 set_tests_properties("docs: the doc-block test refuses a broken block" PROPERTIES LABELS docs)
 
+# The layering checks below run the compiler on the headers alone, with none of the build's flags
+# (label `headers`): the same check in every preset, so the asan run leaves them out.
+
 # The elastic path (Material<Elastic>, PlaneStress) opens no yield or viscoplastic header.
 add_test(NAME "layering: elastic path includes no yield header"
          COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/layering/elastic_path.hpp
                  "-DINCLUDES=${PROJECT_SOURCE_DIR}/include;$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/run_include_check.cmake)
+set_tests_properties("layering: elastic path includes no yield header" PROPERTIES LABELS headers)
 
 # The kernels (elastic/, yield/, viscoplastic/, concepts/) include only core/, concepts/ and their
 # own folder, and never open material/ or material.hpp: the composition sits above them.
@@ -103,6 +107,7 @@ add_test(NAME "layering: kernels include no material header"
          COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} -DROOT=${PROJECT_SOURCE_DIR}/include
                  "-DINCLUDES=${PROJECT_SOURCE_DIR}/include;$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/run_kernel_check.cmake)
+set_tests_properties("layering: kernels include no material header" PROPERTIES LABELS headers)
 
 # Contracts that refuse a type at compile time, each with the static_assert message it must give
 # (tests/layering/must_not_compile: each file also compiles with the type mended, its control).
@@ -117,4 +122,5 @@ foreach(case "implicit_return_principal|ImplicitReturn needs a PrincipalYieldSur
                    "-DEXPECT=${expect}"
                    "-DINCLUDES=${PROJECT_SOURCE_DIR}/include;$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/run_compile_fail.cmake)
+  set_tests_properties("layering: ${name} must not compile" PROPERTIES LABELS headers)
 endforeach()
