@@ -10,6 +10,43 @@ set(ICEFRAC_HEAVY_TEST_MODULES cylinder viscoplastic fracture adapters floe mate
     CACHE STRING "test modules whose tests do heavy work")
 set(ICEFRAC_HEAVY_TEST_FLAGS "" CACHE STRING "extra compile options for ICEFRAC_HEAVY_TEST_MODULES")
 
+# Precompiled headers: every module parses Catch2 and Eigen, about 2 s of a core per module and
+# preset (GCC 12), so they are compiled once per set of compile options and reused (REUSE_FROM).
+# Only these two outside libraries: icefrac's own headers would put their names beside a test's
+# (tests/adapters' PointRecord meets the point driver's). A PCH is valid only for the options it
+# was built with, so each set has its own owner, a target of one empty unit with a module's
+# options: the heavy modules under asan (ICEFRAC_HEAVY_TEST_FLAGS) get a second one.
+# -Winvalid-pch says so if a module cannot use its PCH. The layering module keeps none (it
+# proves the elastic path compiles with its own includes alone).
+option(ICEFRAC_TEST_PCH "Precompile the outside headers every test module includes" ON)
+# what every test module is built with; group `heavy` adds ICEFRAC_HEAVY_TEST_FLAGS
+function(icefrac_test_options target group)
+  target_link_libraries(${target} PRIVATE icefrac::icefrac icefrac_warnings Catch2::Catch2WithMain)
+  if(group STREQUAL "heavy")
+    target_compile_options(${target} PRIVATE ${ICEFRAC_HEAVY_TEST_FLAGS})
+  endif()
+  # tests/ for support.hpp; examples/ so the scene kit (examples/scene) is tested like a kernel
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples)
+  if(OpenMP_CXX_FOUND)
+    target_link_libraries(${target} PRIVATE OpenMP::OpenMP_CXX)
+  endif()
+  target_compile_definitions(${target} PRIVATE ICEFRAC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  if(ICEFRAC_TEST_PCH)
+    target_compile_options(${target} PRIVATE -Winvalid-pch)
+  endif()
+endfunction()
+if(ICEFRAC_TEST_PCH)
+  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/pch.cpp CONTENT "// the unit that builds a test PCH\n")
+  foreach(group light heavy)
+    if(group STREQUAL "heavy" AND NOT ICEFRAC_HEAVY_TEST_FLAGS)
+      continue()
+    endif()
+    add_library(icefrac-test-pch-${group} OBJECT ${CMAKE_CURRENT_BINARY_DIR}/pch.cpp)
+    icefrac_test_options(icefrac-test-pch-${group} ${group})
+    target_precompile_headers(icefrac-test-pch-${group} PRIVATE <catch2/catch.hpp> <Eigen/Dense>)
+  endforeach()
+endif()
+
 # One test executable per module (header-only code compiles slowly): every folder of tests/
 # that holds .cpp files is a module, icefrac-test-<folder>, mirroring include/icefrac/<folder>.
 file(GLOB module_dirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
@@ -26,16 +63,15 @@ foreach(module ${module_dirs})
   # a module compiles as one unit: Eigen and Catch2 templates are instantiated once, not per
   # file (measured: about 30 percent less compile time, which keeps CI's two builds short)
   set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
-  target_link_libraries(${target} PRIVATE icefrac::icefrac icefrac_warnings Catch2::Catch2WithMain)
-  if(module IN_LIST ICEFRAC_HEAVY_TEST_MODULES)
-    target_compile_options(${target} PRIVATE ${ICEFRAC_HEAVY_TEST_FLAGS})
+  if(ICEFRAC_HEAVY_TEST_FLAGS AND module IN_LIST ICEFRAC_HEAVY_TEST_MODULES)
+    set(group heavy)
+  else()
+    set(group light)
   endif()
-  # tests/ for support.hpp; examples/ so the scene kit (examples/scene) is tested like a kernel
-  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples)
-  if(OpenMP_CXX_FOUND)
-    target_link_libraries(${target} PRIVATE OpenMP::OpenMP_CXX)
+  icefrac_test_options(${target} ${group})
+  if(ICEFRAC_TEST_PCH AND NOT module STREQUAL "layering")
+    target_precompile_headers(${target} REUSE_FROM icefrac-test-pch-${group})
   endif()
-  target_compile_definitions(${target} PRIVATE ICEFRAC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   catch_discover_tests(${target} TEST_PREFIX "${module}: ")
 endforeach()
 
