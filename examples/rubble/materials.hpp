@@ -128,9 +128,9 @@ template <class T> struct RubbleMaterial {
     const T onset = bond_onset(distance, G_scale);
     if (!knee) return BondCurve<T>(ExponentialTslc<T>::with_area(onset, area));
     const T lambda_2 = T(paper_tslc_knee);
-    const auto knee = TabulatedTslc<T>::knee_with_area(lambda_1, lambda_2, area);
-    const T bulk = onset - lambda_1, q = knee.tractions()[2];
-    if (bulk * (T(1) - q) < lambda_2 - lambda_1) return BondCurve<T>(knee.in_series_with(bulk));
+    const auto paper = TabulatedTslc<T>::knee_with_area(lambda_1, lambda_2, area);
+    const T bulk = onset - lambda_1, q = paper.tractions()[2];
+    if (bulk * (T(1) - q) < lambda_2 - lambda_1) return BondCurve<T>(paper.in_series_with(bulk));
     return BondCurve<T>(TabulatedTslc<T>::knee_with_area(onset, onset + (lambda_2 - lambda_1), area));
   }
 
