@@ -34,31 +34,34 @@
 #include <cmath>
 #include <limits>
 #include <utility>
+#include <variant>
 
 namespace icefrac::rubble {
 
-/// The bond's normalized load curve, one of two shapes (header comment); value() and the rest
-/// branch on the shape, which every bond of a run shares.
+/// The bond's normalized load curve, one of two shapes (header comment); each member visits the
+/// one it holds, which every bond of a run shares.
 template <class T> class BondCurve {
 public:
   using scalar_type = T;
-  explicit BondCurve(TabulatedTslc<T> knee) : knee_(std::move(knee)), tabulated_(true) {}
-  explicit BondCurve(ExponentialTslc<T> exponential) : exponential_(exponential), tabulated_(false) {}
-  T value(T l) const noexcept { return tabulated_ ? knee_.value(l) : exponential_.value(l); }
-  T integral(T l) const noexcept { return tabulated_ ? knee_.integral(l) : exponential_.integral(l); }
-  T area() const noexcept { return tabulated_ ? knee_.area() : exponential_.area(); }
-  T initial_slope() const noexcept { return tabulated_ ? knee_.initial_slope() : exponential_.initial_slope(); }
-  T onset() const noexcept { return tabulated_ ? knee_.onset() : exponential_.onset(); }
-  T rise_end() const noexcept { return tabulated_ ? knee_.rise_end() : exponential_.rise_end(); }
-  T dissipation_between(T a, T b) const noexcept {
-    return tabulated_ ? knee_.dissipation_between(a, b) : exponential_.dissipation_between(a, b);
-  }
-  bool tabulated() const noexcept { return tabulated_; }
+  explicit BondCurve(TabulatedTslc<T> knee) : curve_(std::move(knee)) {}
+  explicit BondCurve(ExponentialTslc<T> exponential) : curve_(exponential) {}
+  T value(T l) const noexcept { return visit([&](const auto& c) { return c.value(l); }); }
+  T integral(T l) const noexcept { return visit([&](const auto& c) { return c.integral(l); }); }
+  T area() const noexcept { return visit([](const auto& c) { return c.area(); }); }
+  T initial_slope() const noexcept { return visit([](const auto& c) { return c.initial_slope(); }); }
+  T onset() const noexcept { return visit([](const auto& c) { return c.onset(); }); }
+  T rise_end() const noexcept { return visit([](const auto& c) { return c.rise_end(); }); }
+  T dissipation_between(T a, T b) const noexcept { return visit([&](const auto& c) { return c.dissipation_between(a, b); }); }
+  bool tabulated() const noexcept { return std::holds_alternative<TabulatedTslc<T>>(curve_); }
 
 private:
-  TabulatedTslc<T> knee_{{T(0), T(0.5), T(1)}, {T(0), T(1), T(0)}}; // unused by an exponential curve
-  ExponentialTslc<T> exponential_{T(0.5), T(1)};                     // unused by a knee
-  bool tabulated_;
+  // std::visit may throw bad_variant_access (never here: nothing leaves the variant valueless);
+  // get_if keeps the members noexcept
+  template <class F> T visit(F&& f) const noexcept {
+    if (const auto* k = std::get_if<TabulatedTslc<T>>(&curve_)) return f(*k);
+    return f(*std::get_if<ExponentialTslc<T>>(&curve_));
+  }
+  std::variant<ExponentialTslc<T>, TabulatedTslc<T>> curve_;
 };
 
 template <class T> using BondLaw = CohesiveLaw<T, BondCurve<T>, PowerLawMixedMode<T>>;
