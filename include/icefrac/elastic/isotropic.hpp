@@ -57,9 +57,17 @@ public:
   /// The same law over a step: the rate law is linear, so increments map like rates.
   Sym6<T> stress_increment(const Sym6<T>& strain_increment) const noexcept { return stress_rate(strain_increment); }
 
-  /// D = 3K P_vol + 2G P_dev in Mandel form.
+  /// D = 3K P_vol + 2G P_dev in Mandel form. Its three distinct entries are formed as that sum
+  /// forms them, 3K v + 2G (1 - v) and 3K v + 2G (-v) with v = 1/3 rounded, 2G on the shear
+  /// diagonal (3K 0 + 2G 1), so the bits are the projectors' without building them.
   Mat6<T> stiffness() const noexcept {
-    return (T(3) * K_) * volumetric_projector<T>() + (T(2) * G_) * deviatoric_projector<T>();
+    const T v = T(1) / T(3), k3 = T(3) * K_, g2 = T(2) * G_;
+    const T on = k3 * v + g2 * (T(1) - v), off = k3 * v + g2 * (-v);
+    Mat6<T> D = Mat6<T>::Zero();
+    D.template topLeftCorner<3, 3>().setConstant(off);
+    D.diagonal().template head<3>().setConstant(on);
+    D.diagonal().template tail<3>().setConstant(g2);
+    return D;
   }
 
   /// D^-1 = P_vol/(3K) + P_dev/(2G).
