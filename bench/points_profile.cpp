@@ -105,7 +105,11 @@ __attribute__((noinline)) void run_stage(const Y& y, const I& inel, const E& el,
           const Sym6<T> sig = from_principal<T>(ret.stress, pr.directions);
           const Sym6<T> dep = el.strain_rate(trial - sig);
           acc += sig[0] + std::sqrt(T(2) / T(3) * dep.squaredNorm()) + sig.dot(dep);
-          if constexpr (stage == 5) acc += detail::spectral_tangent(ret.stress, pr.values, pr.directions, ret.Q, De, el.shear())(0, 0);
+          if constexpr (stage == 5) {
+            Mat6<T> C;
+            detail::spectral_tangent(ret.stress, pr.values, pr.directions, ret.Q, De, el.shear(), C);
+            acc += C(0, 0);
+          }
         }
       }
     }

@@ -62,8 +62,9 @@ template <class T, int N = 0> struct UpdateResultWithTangent : UpdateResult<T, N
 namespace detail {
 /// Every input finite and dt >= 0. x - x is exactly 0 for finite x and NaN for Inf or NaN, and a
 /// NaN survives the sum: one branch-free reduction instead of four allFinite scans.
+/// Inlined: every update starts with it, and out of line it costs a call and the spills around it.
 template <class T, int N>
-bool finite_input(const MaterialState<T, N>& s, const Sym6<T>& de, T dt) noexcept {
+[[gnu::always_inline]] inline bool finite_input(const MaterialState<T, N>& s, const Sym6<T>& de, T dt) noexcept {
   const Sym6<T> z = (s.stress - s.stress) + (s.plastic_strain - s.plastic_strain) + (de - de);
   T e = s.equivalent_plastic_strain;
   if constexpr (N > 0) e += s.internal.sum();

@@ -28,9 +28,10 @@ namespace detail {
 /// The tangent of an isotropic map sigma(sigma_tr) that keeps the trial eigenvectors:
 /// C = sum_ab (Q D)_ab N_a (x) N_b + sum_{a<b} 2G (sigma_a - sigma_b)/(tr_a - tr_b) M_ab (x) M_ab,
 /// the ratio replaced by its limit (Q_aa - Q_ab + Q_bb - Q_ba)/2 for (nearly) equal trial values.
+/// Written into C, which the product fills directly (no 6x6 temporary and copy).
 template <class T>
-Mat6<T> spectral_tangent(const Vec3<T>& sig, const Vec3<T>& tr, const Mat3<T>& dirs, const Mat3<T>& Q, const Mat3<T>& De,
-                         T G) noexcept {
+void spectral_tangent(const Vec3<T>& sig, const Vec3<T>& tr, const Mat3<T>& dirs, const Mat3<T>& Q, const Mat3<T>& De, T G,
+                      Mat6<T>& C) noexcept {
   // C = P Cp P^T with P = [N_1 N_2 N_3 M_12 M_13 M_23] (the Mandel rotation to the principal
   // frame) and Cp = diag(Q D, 2G r_12, 2G r_13, 2G r_23): one 6x6 product instead of nine
   // 6x6 dyads, since the tangent is block diagonal in principal space.
@@ -49,7 +50,7 @@ Mat6<T> spectral_tangent(const Vec3<T>& sig, const Vec3<T>& tr, const Mat3<T>& d
       P.col(col) = mandel_shear<T>(dirs.col(a), dirs.col(b));
       W.col(col) = (T(2) * G * ratio) * P.col(col);
     }
-  return W * P.transpose();
+  C.noalias() = W * P.transpose();
 }
 
 /// The return in principal space at the trial's eigenvectors: the principal stresses, Q (the
@@ -174,30 +175,39 @@ struct ImplicitReturn {
     }
     const Sym6<T> trial = s.stress + el.stress_increment(de);
     const T eta = inel.eta(dt);
-    auto elastic = [&]() {
+    auto elastic = [&]() { // sets r only: every exit returns the one r, constructed in place
       r.state.stress = trial;
       if (tangent) *tangent = el.stiffness();
-      return r;
     };
     const auto& y = surface_at(inel.yield(), s.internal); // the surface at q_n decides the elastic step
-    if (!(eta < std::numeric_limits<T>::infinity()) || traits::upper_bound(y, trial) <= T(0)) return elastic();
+    if (!(eta < std::numeric_limits<T>::infinity()) || traits::upper_bound(y, trial) <= T(0)) {
+      elastic();
+      return r;
+    }
     const auto pr = principal(trial);
-    if (traits::max_over_parts(y, pr.values) <= T(0)) return elastic();
+    if (traits::max_over_parts(y, pr.values) <= T(0)) {
+      elastic();
+      return r;
+    }
 
     const T K = el.bulk(), G = el.shear();
     const Mat3<T> De = detail::principal_stiffness(K, G);
-    detail::FrozenReturn<T, N> ret;
-    if constexpr (N == 0) ret = detail::frozen_return(y, inel, pr.values, De, eta, tangent != nullptr);
-    else ret = detail::hardening_return(inel.yield(), inel, s.internal, pr, De, eta, tangent != nullptr, max_internal_iterations);
+    const detail::FrozenReturn<T, N> ret = [&] { // constructed in place, not assigned over a default
+      if constexpr (N == 0) return detail::frozen_return(y, inel, pr.values, De, eta, tangent != nullptr);
+      else return detail::hardening_return(inel.yield(), inel, s.internal, pr, De, eta, tangent != nullptr, max_internal_iterations);
+    }();
     r.work = ret.work;
-    if (ret.status == Status::ok && ret.active == 0u) return elastic(); // on the surface to rounding
+    if (ret.status == Status::ok && ret.active == 0u) { // on the surface to rounding
+      elastic();
+      return r;
+    }
     if (ret.status == Status::not_converged) {
       r.status = Status::not_converged; // input state returned
       return r;
     }
     r.status = ret.status; // ok or degenerate
     const Sym6<T> sig = from_principal<T>(ret.stress, pr.directions);
-    if (!sig.allFinite()) {
+    if (!((sig - sig).sum() == T(0))) { // x - x is NaN for NaN or Inf: one branch, not six
       r.status = Status::not_converged;
       return r;
     }
@@ -208,7 +218,7 @@ struct ImplicitReturn {
     if constexpr (N > 0) r.state.internal = ret.internal;
     r.dissipation = sig.dot(dep);
     r.plastic = true;
-    if (tangent) *tangent = detail::spectral_tangent(ret.stress, pr.values, pr.directions, ret.Q, De, G);
+    if (tangent) detail::spectral_tangent(ret.stress, pr.values, pr.directions, ret.Q, De, G, *tangent);
     return r;
   }
 };
