@@ -45,10 +45,14 @@ public:
     return r;
   }
   ResultWithTangent update_with_tangent(const State& s, const Sym6<T>& strain_increment, T dt) const noexcept {
-    ResultWithTangent r;
+    // the tangent is not zeroed first: a step that succeeds writes it (Integrator), and every
+    // other one gets the elastic stiffness below, so it is read only once written
+    ResultWithTangent r{{}, Mat6<T>()};
     static_cast<Result&>(r) = integrator_.integrate(elastic_, inelastic_, s, strain_increment, dt, &r.tangent);
-    const T tangent_sum = r.tangent.sum(); // NaN or Inf anywhere reaches it: one pass, no early-exit scan
-    refuse_non_finite(s, r, tangent_sum - tangent_sum == T(0));
+    if (succeeded(r.status)) {
+      const T tangent_sum = r.tangent.sum(); // NaN or Inf anywhere reaches it: one pass, no early-exit scan
+      refuse_non_finite(s, r, tangent_sum - tangent_sum == T(0));
+    }
     if (!succeeded(r.status)) r.tangent = elastic_.stiffness();
     return r;
   }

@@ -100,7 +100,8 @@
 // Integrator<I, E, N>                         (ImplicitReturn, ExplicitEuler)
 //   i.integrate(e, n, state, x, dt, C)  UpdateResult<T, N>  one step from MaterialState<T, N>
 //                                       state (N = hardening_traits<yield_type>::internal_count);
-//                                       C: Mat6<T>* (nullptr, or where the tangent goes)
+//                                       C: Mat6<T>* (nullptr, or where the tangent goes; a
+//                                       step that succeeds writes all of *C)
 //   an integrator states what it needs of N in integrate's constraint, so that Material<E, N, I>
 //   is refused where it is named: ImplicitReturn needs N::yield_type to model
 //   PrincipalYieldSurface, ExplicitEuler needs N to model ViscoplasticLaw.
