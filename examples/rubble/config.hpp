@@ -38,6 +38,7 @@ struct Config {
   bool no_structure = false;
   bool no_pile_up = false;
   double crush_cycle = 0;    ///< [m]; 0: a flat C_x
+  double crush_residual = 0; ///< [-] of a cycle's peak after its drop
   double thickness_cov = 0;  ///< [-]; 0: every column h
   double thickness_length = 2; ///< [m]
   int threads = 0;
@@ -118,6 +119,10 @@ inline void add_options(CLI::App& app, Config& c) {
                  "depth a block crushes per load-drop cycle against the lighthouse [m]: the pressure ramps to its peak over "
                  "30 % of it, the flakes leave the rest at no load, the mean is C_x; 0: a flat C_x")
       ->check(in_range(0, 10))->capture_default_str();
+  app.add_option("--crush-residual", c.crush_residual,
+                 "with --crush-cycle: the pressure left after a cycle's drop, as a fraction of its peak [-] (the peak "
+                 "then falls to C_x / (0.15 + 0.7 x this)); 0: the flakes leave no load")
+      ->check(in_range(0, 1))->capture_default_str();
   // bonds and scatter
   app.add_option("--intfail", c.intfail, "failed points (of 4) that delete a bond [-]")->check(CLI::Range(1, 4))->capture_default_str();
   app.add_option("--bond-curve", c.bond_curve,
@@ -149,6 +154,13 @@ inline void check_simulation(Config& c) {
     throw scene::InputError("--sim " + c.sim + " belongs to event " + std::to_string(sim->event) + ", not to --event " +
                             std::to_string(c.event));
   c.sim = std::string(sim->name);
+}
+
+/// InputError when --crush-residual is given without the cycles it shapes.
+inline void check_crushing(const CLI::App& app, const Config& c) {
+  if (c.crush_residual > 0 && !(c.crush_cycle > 0))
+    throw scene::InputError("--crush-residual " + app.get_option("--crush-residual")->results().back() +
+                            " needs --crush-cycle > 0 (a flat C_x has no drop)");
 }
 
 /// The snapshot interval: --duration / 10 when not given; InputError when a given one would

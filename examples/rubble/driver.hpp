@@ -36,6 +36,7 @@ inline int run_cli(int argc, const char* const* argv) {
   return scene::run_cli(app, argc, argv, [&] {
     apply_preset(c);
     check_simulation(c);
+    check_crushing(app, c);
     resolve_snapshots(app, c);
     if (c.ensemble > 0) return int(run_ensemble_cli(c));
     const Outcome o = run<double>(c, true);

@@ -191,6 +191,7 @@ template <class T> void write_summary(const Config& c, const Outcome& o) {
                    {"lambda1_bond_fine", double(mat.bond_onset(T(c.block)))},
                    {"bond_curve", c.bond_curve},
                    {"crush_cycle_m", c.crush_cycle},
+                   {"crush_residual", c.crush_residual},
                    {"thickness_cov", c.thickness_cov},
                    {"thickness_length_m", c.thickness_length},
                    {"mass_damping_per_s", double(mat.mass_damping)}};

@@ -132,6 +132,7 @@ template <class T> Rubble<T> make_scene(const Config& c) {
   opt.structure = !c.no_structure;
   opt.pile_up = !c.no_pile_up;
   opt.crush_cycle = T(c.crush_cycle);
+  opt.crush_residual = T(c.crush_residual);
   opt.intfail = c.intfail;
   opt.scatter = T(c.scatter);
   opt.seed = c.seed;

@@ -66,6 +66,7 @@ template <class T> struct RunOptions {
   T erosion = T(1);            ///< a block crushed against the structure through this fraction of its extent is eroded [-]
   bool pile_up = true;         ///< the ice of a crushed-through block piles up beside the wall instead of vanishing (body_forces.hpp)
   T crush_cycle = T(0);        ///< depth crushed per load-drop cycle against the structure [m] (fracture/crushing_cycle.hpp); 0: a flat C_x
+  T crush_residual = T(0);     ///< with crush_cycle: the pressure after a cycle's drop, as a fraction of its peak [-] in [0, 1]
   bool work_book = false;      ///< keep bond_work(), the trapezoidal work of the bond forces: a check of the law's own dissipation (48 bytes read and written per point, and the point-by-point path for every bond)
 };
 
@@ -124,7 +125,7 @@ public:
     check::finite("drift_speed", opt_.drift_speed);
     check::positive("erosion", opt_.erosion, "(0, inf) of the block size");
     check::non_negative("crush_cycle", opt_.crush_cycle, "[0, inf) m");
-    if (opt_.crush_cycle > T(0)) cycle_ = CrushingCycle<T>::make(mat_.compressive, opt_.crush_cycle);
+    if (opt_.crush_cycle > T(0)) cycle_ = CrushingCycle<T>::make(mat_.compressive, opt_.crush_cycle, T(0.7), opt_.crush_residual);
     build();
   }
 

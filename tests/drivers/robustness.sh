@@ -67,7 +67,7 @@ if [ "$kind" = options ]; then
       "--duration --duration -1" "--duration --duration 0" "--duration --duration 1e308"
       "--block --block 1e-300" "--mass-scaling --mass-scaling 0" "--threads --threads 2000000"
       "--snapshot-interval --snapshot-interval 1e-6" "--snapshot-interval --snapshot-interval nan" "--event --event 3"
-      "--sim --sim 9-9" "--bond-curve --bond-curve cubic" "--crush-cycle --crush-cycle -0.1" "--thickness-cov --thickness-cov 0.5" "--thickness-length --thickness-length 0" "--colour --colour red" "--out --out a_file"
+      "--sim --sim 9-9" "--bond-curve --bond-curve cubic" "--crush-cycle --crush-cycle -0.1" "--crush-residual --crush-residual 1.5" "--crush-residual --crush-residual 0.5" "--thickness-cov --thickness-cov 0.5" "--thickness-length --thickness-length 0" "--colour --colour red" "--out --out a_file"
       "--block --block 0.01 --width 1e4 --length 1e4 --fine-half-width 1e4 --fine-depth 1e4") ;;
     icefrac-floe) table=(
       "--young --young abc" "--young --young nan" "--young --young inf" "--young --young -1"

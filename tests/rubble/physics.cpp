@@ -154,17 +154,21 @@ TEST_CASE("a held block crushes against the wall at C_x over its height times th
 TEST_CASE("with crushing cycles a held block's wall load is a sawtooth of period delta / V and mean C_x", "[rubble][crushing]") {
   using T = double;
   const T b = T(0.76), R = T(lighthouse_diameter / 2), gap = T(0.05), delta = T(0.1);
+  const T residual = GENERATE(T(0), T(0.4)); // the flakes leave no load, or 40 % of the peak
+  CAPTURE(residual);
   const auto m = material<T>();
   RunOptions<T> opt;
   opt.drift_speed = T(0.25);
   opt.pile_up = false;
   opt.crush_cycle = delta;
+  opt.crush_residual = residual;
   Block<T> blk = cube<T>(Vec3<T>(T(0), -(R + gap + b / 2), T(0)), b);
   blk.boundary = true;
   Rubble<T> r(blocks_field<T>({blk}, b), m, opt);
-  const auto law = CrushingCycle<T>::make(m.compressive, delta);
+  const auto law = CrushingCycle<T>::make(m.compressive, delta, T(0.7), residual);
   // the chord is the whole face from d = R - sqrt(R^2 - b^2 / 4) = 0.02 m on: the area is b^2
   const T A = b * b;
+  const T peak_force = law.peak_pressure() * A, residual_force = law.residual_pressure() * A;
   std::vector<T> drop_depth;
   T previous = 0, sum = 0, peak = 0;
   long samples = 0;
@@ -173,7 +177,8 @@ TEST_CASE("with crushing cycles a held block's wall load is a sawtooth of period
     const T d = opt.drift_speed * (r.time() - r.dt()) - gap;
     T panels = 0;
     for (T p : r.panel_forces()) panels += p;
-    if (previous > T(0.5) * law.peak_pressure() * A && panels < T(0.1) * previous) drop_depth.push_back(d);
+    // the drop from the peak (not the residual's release when the next cycle begins)
+    if (previous > T(0.9) * peak_force && panels < previous - (peak_force - residual_force) / T(2)) drop_depth.push_back(d);
     previous = panels;
     if (drop_depth.size() >= 2 && !r.is_eroded(0)) { // whole cycles from the second drop on
       sum += panels;
@@ -188,16 +193,17 @@ TEST_CASE("with crushing cycles a held block's wall load is a sawtooth of period
   const T travel = opt.drift_speed * r.dt();
   for (std::size_t i = 2; i < drop_depth.size(); ++i) CHECK(std::abs(drop_depth[i] - drop_depth[i - 1] - delta) <= 1.01 * travel);
   // the peak is p_peak b^2, short by at most one step's rise on the ramp, slope A p_peak / ramp
-  const T peak_force = law.peak_pressure() * A;
   CHECK(peak <= peak_force * (1 + 1e-12));
   CHECK(peak >= peak_force - peak_force / law.ramp_depth() * 1.01 * travel);
-  // the mean over whole cycles, sampled at a uniform advance, is C_x b^2 plus the spring's energy
-  // lost at each drop, (A p_peak)^2 / (2 k delta), k = E* H the wall's spring: a Riemann sum of the
-  // exact force over 4 cycles, off by at most a sample of the peak at either end
+  // the mean over whole cycles, sampled at a uniform advance, is the work of a cycle over delta:
+  // C_x b^2 plus the spring's energy lost at the drops, (F_p^2 / 2 - F_p F_r + F_r^2) / (k delta),
+  // k = E* H the wall's spring (the kernel's closed form, tests/fracture/crushing_cycle.cpp): a
+  // Riemann sum of the exact force over 4 cycles, off by at most a sample of the peak at either end
   sum -= previous; // the last sample opened a fifth cycle's drop
   const T mean = sum / T(samples - 1);
   const T k = m.block_structure().effective_modulus() * b;
-  const T expect = m.compressive * A + peak_force * peak_force / (T(2) * k * delta);
+  const T lost = peak_force * peak_force / T(2) - peak_force * residual_force + residual_force * residual_force;
+  const T expect = m.compressive * A + lost / (k * delta);
   CHECK(std::abs(mean - expect) <= T(2) * peak_force / T(samples - 1));
   CHECK(mean > m.compressive * A);
 }
