@@ -206,6 +206,10 @@ TEST_CASE("with crushing cycles a held block's wall load is a sawtooth of period
   const T expect = m.compressive * A + lost / (k * delta);
   CHECK(std::abs(mean - expect) <= T(2) * peak_force / T(samples - 1));
   CHECK(mean > m.compressive * A);
+  // crushed through at the flat model's depth: the cycles change when the ice fails, not how much
+  while (r.time() < T(4.5) && !r.is_eroded(0)) r.step();
+  CHECK(r.is_eroded(0));
+  CHECK(opt.drift_speed * (r.time() - r.dt()) - gap == Approx(double(b)).margin(1e-3));
 }
 
 TEST_CASE("a block crushed through piles its ice up beside the wall, above the sheet it left", "[rubble][crushing][pile-up]") {
