@@ -364,7 +364,7 @@ private:
   void integrate_step() {
     using namespace scene;
     const std::size_t interactions = bonds_.size() + contacts_.size();
-    bonds_.prepare(p_.size(), threads());
+    bonds_.prepare(p_.size(), threads(), particle_cost);
     contacts_.prepare(p_.size());
     if (o_.loading == Loading::plates) {
       bottom_.prepare(p_.size());
@@ -381,8 +381,7 @@ private:
       bonds_.compute_lanes_in_team<lanes>(p_, dt_, bond_lanes);
       if (contacts) contacts_.compute_spheres_in_team(p_, dt_, contact_law);
       T drift = 0; // this thread's largest squared drift, NaN once one is NaN
-      team_for(std::ptrdiff_t(p_.size()), [&](std::ptrdiff_t qq) {
-        const std::size_t q = std::size_t(qq);
+      bonds_.team_particles([&](std::size_t q) {
         bonds_.add_cross(q, p_.force[q], p_.torque[q]);
         if (contacts) {
           V3 f, t;
@@ -460,6 +459,11 @@ private:
     if (hooks_.stop_requested && hooks_.stop_requested()) { res_.interrupted = true; res_.stop_reason = "interrupted"; return false; }
     return true;
   }
+
+  // a particle's pass in the step (its cross shares, the leapfrog, its drift) against one bond's
+  // geometry and law, for the threads' shares: one thread's timers, 0.88 against 4.30 Gcycles for
+  // 4848 particles and 29387 bonds
+  static constexpr double particle_cost = 1.25;
 
   // bonds side by side in the bond pass: the target's vector width (2 doubles in the baseline
   // x86-64 build, 8 with -march=native on a processor with AVX-512)

@@ -108,6 +108,22 @@ template <class Body> void team_for(std::ptrdiff_t n, Body&& body) {
   for (std::ptrdiff_t k = 0; k < n; ++k) body(k);
 }
 
+/// team_for without the barrier at the end: for a region's last loop (the region's end is a
+/// barrier), saving one barrier a region.
+template <class Body> void team_for_nowait(std::ptrdiff_t n, Body&& body) {
+#if defined(_OPENMP)
+#pragma omp for schedule(static) nowait
+#endif
+  for (std::ptrdiff_t k = 0; k < n; ++k) body(k);
+}
+
+/// Every thread of the enclosing parallel_region waits here for the others (nothing outside one).
+inline void team_barrier() noexcept {
+#if defined(_OPENMP)
+#pragma omp barrier
+#endif
+}
+
 /// body(begin, end) over consecutive blocks [begin, end) of at most `block` indices covering
 /// [0, n), the blocks shared as team_for shares its indices; body must write only to the indices
 /// of its block. For loops whose iterations are long dependent chains: a block lets them run in

@@ -86,15 +86,19 @@ public:
     if (compact_alive(pair, state, normal, alive)) stale_ = true;
   }
 
-  /// Cuts the particles into `parts` parts of about equal bond counts (the threads of the
-  /// region that calls compute_in_team; 1 outside one) after a change of the bonds.
-  void prepare(std::size_t n_particles, int parts) {
+  /// Cuts the particles into `parts` parts of about equal cost (the threads of the region that
+  /// calls compute_in_team; 1 outside one) after a change of the bonds. A part's cost: the bonds
+  /// it computes, and `particle_cost` bonds' worth for each of its particles (the driver's pass
+  /// over them in team_particles; 0: bonds only).
+  void prepare(std::size_t n_particles, int parts, double particle_cost = 0) {
     parts = std::max(1, parts);
-    if (!stale_ && n_particles_ == n_particles && parts_ == parts) return;
+    if (!stale_ && n_particles_ == n_particles && parts_ == parts && particle_cost_ == particle_cost) return;
     // 32-bit bond and record indices
     check::require(size() < (std::size_t(1) << 31), "bonds", double(size()), "[0, 2^31)");
+    check::require(particle_cost >= 0 && particle_cost < 1e6, "particle cost", particle_cost, "[0, 1e6) bonds");
     n_particles_ = n_particles;
     parts_ = parts;
+    particle_cost_ = particle_cost;
     // part t owns particles [cut_[t], cut_[t + 1]) and the bonds whose i it owns, from first_[t].
     // It computes the bonds whose j it owns (its own but the cross ones, and the cross bonds
     // that end in it), so the cuts divide the bonds counted by j evenly: cut by i, the last
@@ -102,13 +106,22 @@ public:
     std::vector<std::size_t> below(n_particles + 1, 0); // below[q]: bonds whose j < q
     for (const Pair& pr : pair) ++below[std::size_t(pr.j) + 1];
     for (std::size_t q = 0; q < n_particles; ++q) below[q + 1] += below[q];
+    // cost(q): of the particles below q and their bonds counted by j; rising with q
+    const auto cost = [&](std::size_t q) { return double(below[q]) + particle_cost * double(q); };
+    const double total = cost(n_particles);
     cut_.assign(std::size_t(parts) + 1, int(n_particles));
     cut_[0] = 0;
     first_.assign(std::size_t(parts) + 1, size());
     first_[0] = 0;
     for (std::size_t t = 1; t < std::size_t(parts); ++t) {
-      const auto q = std::lower_bound(below.begin(), below.end(), size() * t / std::size_t(parts)) - below.begin();
-      cut_[t] = std::max(cut_[t - 1], int(std::min<std::ptrdiff_t>(q, std::ptrdiff_t(n_particles))));
+      const double target = total * double(t) / double(parts);
+      std::size_t lo = 0, hi = n_particles; // the first q with cost(q) >= target
+      while (lo < hi) {
+        const std::size_t mid = lo + (hi - lo) / 2;
+        if (cost(mid) < target) lo = mid + 1;
+        else hi = mid;
+      }
+      cut_[t] = std::max(cut_[t - 1], int(lo));
       first_[t] = std::size_t(std::lower_bound(pair.begin(), pair.end(), cut_[t], [](const Pair& pr, int i) { return pr.i < i; }) -
                               pair.begin());
     }
@@ -155,6 +168,17 @@ public:
     });
   }
 
+  /// body(q) for every particle q, inside the region of compute_*_in_team after it: each part's
+  /// particles on the thread that computed the part's bonds (team_for's share of the parts), so
+  /// the sums it wrote are read from its own cache and the positions it writes are the ones its
+  /// bonds read next step, not the other thread's. body must write only to particle q. No
+  /// barrier at the end: the region's end, or a team_barrier() before reading other particles.
+  template <class Body> void team_particles(Body&& body) const {
+    team_for_nowait(std::ptrdiff_t(parts_), [&](std::ptrdiff_t t) {
+      for (int q = cut_[std::size_t(t)]; q < cut_[std::size_t(t) + 1]; ++q) body(std::size_t(q));
+    });
+  }
+
   /// Adds to f and t the shares of particle q's cross bonds (after compute_in_team's barrier).
   [[gnu::always_inline]] void add_cross(std::size_t q, Vec3<T>& f, Vec3<T>& t) const noexcept {
     for (std::uint32_t r = out_begin_[q]; r < out_end_[q]; ++r) {
@@ -162,6 +186,9 @@ public:
       t += record_[r].torque;
     }
   }
+
+  /// Part t's particles are [cut(t), cut(t + 1)), t in [0, parts] (after prepare).
+  int cut(int t) const noexcept { return cut_[std::size_t(t)]; }
 
   std::size_t live() const noexcept {
     std::size_t n = 0;
@@ -326,6 +353,7 @@ private:
   std::vector<std::uint32_t> out_begin_, out_end_; // particle q's records, in ascending k
   std::size_t n_particles_ = 0;
   int parts_ = 0;
+  double particle_cost_ = 0;
   bool stale_ = true;
 };
 

@@ -11,6 +11,7 @@
 #include <scene/sorted_bonds.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <random>
@@ -68,9 +69,10 @@ template <class T> bool same_bits(const std::vector<Vec3<T>>& a, const std::vect
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3<T>)) == 0;
 }
 
-// sorted: SortedBonds cut into `parts` parts, its bonds in lanes of W when W > 0; else
+// sorted: SortedBonds cut into `parts` parts (a particle weighing particle_cost bonds), its
+// bonds in lanes of W when W > 0, its particles integrated part by part (team_particles); else
 // Interactions with its incidence sums; `steps` > 60 (bonds end at step 40, go at step 60)
-template <class T, int W = 0> Run<T> run(int threads, bool sorted, int parts, int steps = 120) {
+template <class T, int W = 0> Run<T> run(int threads, bool sorted, int parts, int steps = 120, double particle_cost = 0) {
   set_threads(threads);
   const auto saved = parallel_threshold;
   parallel_threshold = 8; // the parallel paths on this small scene
@@ -100,18 +102,24 @@ template <class T, int W = 0> Run<T> run(int threads, bool sorted, int parts, in
       bonds.compact();
       list.compact();
     }
-    if (sorted) bonds.prepare(p.size(), parts);
+    if (sorted) bonds.prepare(p.size(), parts, particle_cost);
     else list.prepare(p.size());
     parallel_region(std::ptrdiff_t(p.size()), [&] {
       if constexpr (W > 0) bonds.template compute_lanes_in_team<W>(p, dt, lane_law);
       else if (sorted) bonds.compute_in_team(p, dt, law);
       else list.compute_spheres_in_team(p, dt, law);
-      team_for(std::ptrdiff_t(p.size()), [&](std::ptrdiff_t qq) {
-        const std::size_t q = std::size_t(qq);
-        if (sorted) bonds.add_cross(q, p.force[q], p.torque[q]);
-        else list.sum(q, p.force[q], p.torque[q]);
-        integrate(p, nw, dt, q);
-      });
+      if (sorted) {
+        bonds.team_particles([&](std::size_t q) {
+          bonds.add_cross(q, p.force[q], p.torque[q]);
+          integrate(p, nw, dt, q);
+        });
+      } else {
+        team_for(std::ptrdiff_t(p.size()), [&](std::ptrdiff_t qq) {
+          const std::size_t q = std::size_t(qq);
+          list.sum(q, p.force[q], p.torque[q]);
+          integrate(p, nw, dt, q);
+        });
+      }
     });
   }
   parallel_threshold = saved;
@@ -124,12 +132,45 @@ TEMPLATE_TEST_CASE("bonds summed in the bond loop give the incidence sums bit fo
   const sorted_bonds_test::Run<T> ref = sorted_bonds_test::run<T>(1, false, 1);
   REQUIRE(ref.x.size() > 50);
   for (int threads : {1, 2})
+    for (int parts : {1, 2, 3})
+      for (double cost : {0.0, 1.25}) { // the cuts move with the particles' weight, the bits do not
+        const sorted_bonds_test::Run<T> r = sorted_bonds_test::run<T>(threads, true, parts, 120, cost);
+        INFO("threads " << threads << ", parts " << parts << ", particle cost " << cost);
+        CHECK(r.x == ref.x);
+        CHECK(r.w == ref.w);
+      }
+}
+
+TEST_CASE("the parts share the bonds by j and the weighted particles evenly", "[scene]") {
+  const auto spheres = along_curve(fill_shape(Shape<double>::cylinder(0.012, 0.012), 1e-3, 0.1, 7, 200));
+  SortedBonds<double, int> bonds;
+  for (const Pair& pr : bond_pairs(spheres, 1.5)) bonds.add(pr, 0);
+  const std::size_t n = spheres.size();
+  REQUIRE(n > 50);
+  std::vector<std::size_t> as_j(n, 0); // each particle's bonds as j: the bonds its part computes
+  std::size_t most = 0;
+  for (const Pair& pr : bonds.pair) most = std::max(most, ++as_j[std::size_t(pr.j)]);
+  for (double cost : {0.0, 1.25, 1e3})
     for (int parts : {1, 2, 3}) {
-      const sorted_bonds_test::Run<T> r = sorted_bonds_test::run<T>(threads, true, parts);
-      INFO("threads " << threads << ", parts " << parts);
-      CHECK(r.x == ref.x);
-      CHECK(r.w == ref.w);
+      INFO("particle cost " << cost << ", parts " << parts);
+      bonds.prepare(n, parts, cost);
+      const double total = double(bonds.size()) + cost * double(n), share = total / parts;
+      REQUIRE(bonds.cut(0) == 0);
+      REQUIRE(bonds.cut(parts) == int(n));
+      for (int t = 0; t < parts; ++t) {
+        REQUIRE(bonds.cut(t) <= bonds.cut(t + 1));
+        double c = cost * double(bonds.cut(t + 1) - bonds.cut(t));
+        for (int q = bonds.cut(t); q < bonds.cut(t + 1); ++q) c += double(as_j[std::size_t(q)]);
+        // each cut lands on the first particle that reaches its share: off by one particle at most
+        CHECK(std::abs(c - share) <= 2 * (double(most) + cost));
+      }
     }
+  // every particle once, part by part in ascending order, outside a region on this thread
+  bonds.prepare(n, 3, 1.25);
+  std::vector<std::size_t> seen;
+  bonds.team_particles([&](std::size_t q) { seen.push_back(q); });
+  REQUIRE(seen.size() == n);
+  for (std::size_t q = 0; q < n; ++q) CHECK(seen[q] == q);
 }
 
 TEMPLATE_TEST_CASE("bonds computed in SIMD lanes give the scalar bond pass's bits", "[scene][determinism][lanes]", float, double) {
