@@ -378,10 +378,8 @@ private:
     const auto contact_law = [this](std::size_t k, const SphereContact<T>& g, Link& l) { return contact(k, g, l); };
     const bool contacts = contacts_.size() > 0; // the same on every thread
     parallel_region(std::ptrdiff_t(interactions), [&] {
-      bonds_.compute_lanes_in_team<lanes>(p_, dt_, bond_lanes);
-      if (contacts) contacts_.compute_spheres_in_team(p_, dt_, contact_law);
       T drift = 0; // this thread's largest squared drift, NaN once one is NaN
-      bonds_.team_particles([&](std::size_t q) {
+      const auto finish = [&](std::size_t q) {
         bonds_.add_cross(q, p_.force[q], p_.torque[q]);
         if (contacts) {
           V3 f, t;
@@ -396,7 +394,14 @@ private:
         integrate(p_, nw_, dt_, q);
         const T d2 = (p_.position[q] - anchor_[q]).squaredNorm();
         if (!(d2 <= drift) && drift == drift) drift = d2;
-      });
+      };
+      if (contacts) { // the contacts read any particle: every particle moves after them
+        bonds_.compute_lanes_in_team<lanes>(p_, dt_, bond_lanes);
+        contacts_.compute_spheres_in_team(p_, dt_, contact_law);
+        bonds_.team_particles(finish);
+      } else {
+        bonds_.compute_lanes_and_finish_in_team<lanes>(p_, dt_, bond_lanes, finish);
+      }
       drifts_[std::size_t(team_rank())] = drift;
     });
     interaction_steps_ += double(interactions);

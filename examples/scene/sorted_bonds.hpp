@@ -140,6 +140,9 @@ public:
       ++out_end_[i];
     }
     record_.resize(r);
+    boundary_.clear();
+    for (std::size_t q = 0; q < n_particles; ++q)
+      if (out_end_[q] > out_begin_[q]) boundary_.push_back(std::uint32_t(q));
     stale_ = false;
   }
 
@@ -166,6 +169,35 @@ public:
         lane_shares<W>(v, a, dt, local, ks, n, out);
       });
     });
+  }
+
+  /// compute_in_team, then finish(q) once for every particle q as soon as its bond sums are
+  /// complete but for its cross shares (finish adds them with add_cross): before the barrier for
+  /// the particles no other part reads (the most), in its part's pass, while their sums are in
+  /// that thread's cache; after it for the particles other parts read (the i of cross bonds),
+  /// shared among the team. finish must write only to particle q and read no other particle.
+  /// No barrier at the end: the region's end, or a team_barrier() before reading other particles.
+  template <class Law, class Finish> void compute_and_finish_in_team(Particles<T>& p, T dt, Law&& law, Finish&& finish) {
+    team_for(std::ptrdiff_t(parts_), [&](std::ptrdiff_t t) {
+      sum_part(p, std::size_t(t), [dt, local = law](const ParticleView<T>& v, const Arrays& a, const std::uint32_t* ks, std::size_t n,
+                                                    Share* out) ICEFRAC_SCENE_MUTABLE_INLINE {
+        scalar_shares(v, a, dt, local, ks, n, out);
+      });
+      finish_inner(std::size_t(t), finish);
+    });
+    finish_boundary(finish);
+  }
+
+  /// compute_and_finish_in_team with compute_lanes_in_team's law over W bonds at once.
+  template <int W, class LaneLaw, class Finish> void compute_lanes_and_finish_in_team(Particles<T>& p, T dt, LaneLaw&& law, Finish&& finish) {
+    team_for(std::ptrdiff_t(parts_), [&](std::ptrdiff_t t) {
+      sum_part(p, std::size_t(t), [dt, local = law](const ParticleView<T>& v, const Arrays& a, const std::uint32_t* ks, std::size_t n,
+                                                    Share* out) ICEFRAC_SCENE_MUTABLE_INLINE {
+        lane_shares<W>(v, a, dt, local, ks, n, out);
+      });
+      finish_inner(std::size_t(t), finish);
+    });
+    finish_boundary(finish);
   }
 
   /// body(q) for every particle q, inside the region of compute_*_in_team after it: each part's
@@ -204,6 +236,16 @@ private:
   struct Incoming {
     std::uint32_t k, record;
   };
+
+  // part t's particles without records: no other part reads them
+  template <class Finish> [[gnu::always_inline]] void finish_inner(std::size_t t, Finish& finish) const {
+    for (int q = cut_[t]; q < cut_[t + 1]; ++q)
+      if (out_end_[std::size_t(q)] == out_begin_[std::size_t(q)]) finish(std::size_t(q));
+  }
+  // after the barrier: the particles with records, shared among the team
+  template <class Finish> [[gnu::always_inline]] void finish_boundary(Finish& finish) const {
+    team_for_nowait(std::ptrdiff_t(boundary_.size()), [&](std::ptrdiff_t m) { finish(std::size_t(boundary_[std::size_t(m)])); });
+  }
 
   int part_of(int q) const noexcept {
     return int(std::upper_bound(cut_.begin() + 1, cut_.end() - 1, q) - cut_.begin()) - 1;
@@ -351,6 +393,7 @@ private:
   std::vector<std::vector<Incoming>> incoming_;
   std::vector<Record> record_;
   std::vector<std::uint32_t> out_begin_, out_end_; // particle q's records, in ascending k
+  std::vector<std::uint32_t> boundary_;            // the particles with records, ascending
   std::size_t n_particles_ = 0;
   int parts_ = 0;
   double particle_cost_ = 0;

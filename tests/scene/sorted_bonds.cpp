@@ -70,9 +70,11 @@ template <class T> bool same_bits(const std::vector<Vec3<T>>& a, const std::vect
 }
 
 // sorted: SortedBonds cut into `parts` parts (a particle weighing particle_cost bonds), its
-// bonds in lanes of W when W > 0, its particles integrated part by part (team_particles); else
+// bonds in lanes of W when W > 0, its particles integrated part by part (team_particles), or
+// each as soon as its sums are complete when `finish` (compute_*and_finish_in_team); else
 // Interactions with its incidence sums; `steps` > 60 (bonds end at step 40, go at step 60)
-template <class T, int W = 0> Run<T> run(int threads, bool sorted, int parts, int steps = 120, double particle_cost = 0) {
+template <class T, int W = 0>
+Run<T> run(int threads, bool sorted, int parts, int steps = 120, double particle_cost = 0, bool finish = false) {
   set_threads(threads);
   const auto saved = parallel_threshold;
   parallel_threshold = 8; // the parallel paths on this small scene
@@ -104,15 +106,21 @@ template <class T, int W = 0> Run<T> run(int threads, bool sorted, int parts, in
     }
     if (sorted) bonds.prepare(p.size(), parts, particle_cost);
     else list.prepare(p.size());
+    const auto finish_particle = [&](std::size_t q) {
+      bonds.add_cross(q, p.force[q], p.torque[q]);
+      integrate(p, nw, dt, q);
+    };
     parallel_region(std::ptrdiff_t(p.size()), [&] {
+      if (finish) {
+        if constexpr (W > 0) bonds.template compute_lanes_and_finish_in_team<W>(p, dt, lane_law, finish_particle);
+        else bonds.compute_and_finish_in_team(p, dt, law, finish_particle);
+        return;
+      }
       if constexpr (W > 0) bonds.template compute_lanes_in_team<W>(p, dt, lane_law);
       else if (sorted) bonds.compute_in_team(p, dt, law);
       else list.compute_spheres_in_team(p, dt, law);
       if (sorted) {
-        bonds.team_particles([&](std::size_t q) {
-          bonds.add_cross(q, p.force[q], p.torque[q]);
-          integrate(p, nw, dt, q);
-        });
+        bonds.team_particles(finish_particle);
       } else {
         team_for(std::ptrdiff_t(p.size()), [&](std::ptrdiff_t qq) {
           const std::size_t q = std::size_t(qq);
@@ -133,12 +141,13 @@ TEMPLATE_TEST_CASE("bonds summed in the bond loop give the incidence sums bit fo
   REQUIRE(ref.x.size() > 50);
   for (int threads : {1, 2})
     for (int parts : {1, 2, 3})
-      for (double cost : {0.0, 1.25}) { // the cuts move with the particles' weight, the bits do not
-        const sorted_bonds_test::Run<T> r = sorted_bonds_test::run<T>(threads, true, parts, 120, cost);
-        INFO("threads " << threads << ", parts " << parts << ", particle cost " << cost);
-        CHECK(r.x == ref.x);
-        CHECK(r.w == ref.w);
-      }
+      for (double cost : {0.0, 1.25}) // the cuts move with the particles' weight, the bits do not
+        for (bool finish : {false, true}) { // nor do they when each particle moves once its sums are done
+          const sorted_bonds_test::Run<T> r = sorted_bonds_test::run<T>(threads, true, parts, 120, cost, finish);
+          INFO("threads " << threads << ", parts " << parts << ", particle cost " << cost << ", finish " << finish);
+          CHECK(r.x == ref.x);
+          CHECK(r.w == ref.w);
+        }
 }
 
 TEST_CASE("the parts share the bonds by j and the weighted particles evenly", "[scene]") {
@@ -195,6 +204,8 @@ TEMPLATE_TEST_CASE("bonds computed in SIMD lanes give the scalar bond pass's bit
   // short group repeats a bond in its inactive lanes
   constexpr int native = int(stdx::native_simd<T>::size());
   check(sbt::run<T, native>(2, true, 3, steps), native, 2, 3);
+  check(sbt::run<T, native>(2, true, 2, steps, 1.25, true), native, 2, 2); // each particle moved once its sums are done
+  check(sbt::run<T, native>(1, true, 3, steps, 1.25, true), native, 1, 3);
   check(sbt::run<T, 2>(1, true, 1, steps), 2, 1, 1);
   check(sbt::run<T, 4>(1, true, 3, steps), 4, 1, 3);
   check(sbt::run<T, 8>(1, true, 2, steps), 8, 1, 2);
