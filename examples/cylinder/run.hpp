@@ -320,9 +320,10 @@ private:
     T dmg = 0;
     std::size_t broken = 0;
     const std::size_t cohesive = bonds_.size();
+    const std::vector<Link>& state = bonds_.states();
     for (std::size_t k = 0; k < bonds_.size(); ++k) {
-      dmg += bonds_.state[k].cpm.omega;
-      broken += bonds_.state[k].cpm.omega >= 0.99 || !bonds_.alive[k];
+      dmg += state[k].cpm.omega;
+      broken += state[k].cpm.omega >= 0.99 || !bonds_.alive[k];
     }
     broken += res_.bonds - cohesive; // deleted bonds
     res_.broken_bonds = broken;
@@ -337,8 +338,9 @@ private:
   void snapshot() {
     if (!hooks_.on_snapshot) return;
     std::vector<T> damage(p_.size(), 0), broken(p_.size(), 0), count(p_.size(), 0);
+    const std::vector<Link>& state = bonds_.states();
     for (std::size_t k = 0; k < bonds_.size(); ++k) {
-      const Link& l = bonds_.state[k];
+      const Link& l = state[k];
       for (int e : {bonds_.pair[k].i, bonds_.pair[k].j}) {
         damage[std::size_t(e)] += l.cpm.omega;
         broken[std::size_t(e)] += l.cpm.omega >= 0.99;
@@ -352,7 +354,7 @@ private:
     for (std::size_t k = 0; k < bonds_.size(); ++k)
       if (bonds_.alive[k]) {
         s.bonds.push_back(bonds_.pair[k]);
-        s.bond_damage.push_back(bonds_.state[k].cpm.omega);
+        s.bond_damage.push_back(state[k].cpm.omega);
       }
     hooks_.on_snapshot(s);
     last_snapshot_ = step_;

@@ -62,8 +62,6 @@ template <class T> struct ParticleView {
 template <class T, class State> class SortedBonds {
 public:
   std::vector<Pair> pair;          // ascending (i, j), i < j
-  std::vector<State> state;
-  std::vector<Vec3<T>> normal;     // last step's normal (sphere geometry)
   std::vector<std::uint8_t> alive; // 0 once the law said keep = false
 
   std::size_t size() const noexcept { return pair.size(); }
@@ -75,15 +73,25 @@ public:
     check::require(pr.i < pr.j && (pair.empty() || pair.back() < pr), "bond order", double(size()),
                    "ascending (i, j) with i < j (bond_pairs' order)");
     pair.push_back(pr);
-    state.push_back(s);
-    normal.push_back(Vec3<T>::Zero());
+    state_.push_back(s);
+    normal_.push_back(Vec3<T>::Zero());
     alive.push_back(1);
     stale_ = true;
   }
 
+  /// The bonds' states by k, the cross bonds' brought in from their part's copy (outside a region).
+  const std::vector<State>& states() {
+    sync();
+    return state_;
+  }
+
   /// Drops the bonds whose law ended them, keeping the order of the others.
   void compact() {
-    if (compact_alive(pair, state, normal, alive)) stale_ = true;
+    sync();
+    if (compact_alive(pair, state_, normal_, alive)) {
+      shadow_ = false; // the cross bonds' k change
+      stale_ = true;
+    }
   }
 
   /// Cuts the particles into `parts` parts of about equal cost (the threads of the region that
@@ -96,6 +104,8 @@ public:
     // 32-bit bond and record indices
     check::require(size() < (std::size_t(1) << 31), "bonds", double(size()), "[0, 2^31)");
     check::require(particle_cost >= 0 && particle_cost < 1e6, "particle cost", particle_cost, "[0, 1e6) bonds");
+    sync(); // the old cross bonds' states, before the new cuts
+    shadow_ = false;
     n_particles_ = n_particles;
     parts_ = parts;
     particle_cost_ = particle_cost;
@@ -140,6 +150,22 @@ public:
       ++out_end_[i];
     }
     record_.resize(r);
+    // the cross bonds' states and normals move to their own arrays, written by j's part alone:
+    // in state_ they would share cache lines with the bonds beside them, which i's part writes
+    // every step, and each such line would go from core to core twice a step
+    if (r > 0) {
+      cross_state_.resize(size());
+      cross_normal_.resize(size());
+      for (const auto& in : incoming_)
+        for (const Incoming& c : in) {
+          cross_state_[c.k] = state_[c.k];
+          cross_normal_[c.k] = normal_[c.k];
+        }
+      shadow_ = true;
+    } else {
+      cross_state_.clear();
+      cross_normal_.clear();
+    }
     boundary_.clear();
     for (std::size_t q = 0; q < n_particles; ++q)
       if (out_end_[q] > out_begin_[q]) boundary_.push_back(std::uint32_t(q));
@@ -247,6 +273,16 @@ private:
     team_for_nowait(std::ptrdiff_t(boundary_.size()), [&](std::ptrdiff_t m) { finish(std::size_t(boundary_[std::size_t(m)])); });
   }
 
+  // the cross bonds' states and normals back into state_ and normal_
+  void sync() {
+    if (!shadow_) return;
+    for (const auto& in : incoming_)
+      for (const Incoming& c : in) {
+        state_[c.k] = cross_state_[c.k];
+        normal_[c.k] = cross_normal_[c.k];
+      }
+  }
+
   int part_of(int q) const noexcept {
     return int(std::upper_bound(cut_.begin() + 1, cut_.end() - 1, q) - cut_.begin()) - 1;
   }
@@ -330,7 +366,8 @@ private:
   // j-part on and written when its last bond is done.
   template <class Shares> void sum_part(Particles<T>& particles, std::size_t t, Shares shares) {
     const ParticleView<T> p(particles);
-    const Arrays a{pair.data(), state.data(), normal.data(), alive.data()};
+    const Arrays a{pair.data(), state_.data(), normal_.data(), alive.data()};
+    const Arrays cross{pair.data(), cross_state_.data(), cross_normal_.data(), alive.data()};
     const Pair* const pairs = a.pair;
     const int lo = cut_[t], hi = cut_[t + 1];
     for (int q = lo; q < hi; ++q) {
@@ -344,7 +381,7 @@ private:
     for (std::size_t b0 = 0; b0 < incoming.size(); b0 += block) {
       const std::size_t count = std::min(block, incoming.size() - b0);
       for (std::size_t m = 0; m < count; ++m) ks[m] = incoming[b0 + m].k;
-      shares(p, a, ks, count, share);
+      shares(p, cross, ks, count, share);
       for (std::size_t m = 0; m < count; ++m) {
         const Incoming& in = incoming[b0 + m];
         const Pair pr = pairs[in.k];
@@ -388,6 +425,11 @@ private:
     }
   }
 
+  std::vector<State> state_;
+  std::vector<Vec3<T>> normal_;           // last step's normal (sphere geometry)
+  std::vector<State> cross_state_;        // the cross bonds' states at their k while shadow_ (the rest unused)
+  std::vector<Vec3<T>> cross_normal_;
+  bool shadow_ = false;
   std::vector<int> cut_;                  // part t's particles: [cut_[t], cut_[t + 1])
   std::vector<std::size_t> first_;        // part t's bonds (by i): [first_[t], first_[t + 1])
   std::vector<std::vector<Incoming>> incoming_;
