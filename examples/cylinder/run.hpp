@@ -362,7 +362,8 @@ private:
 
   /// One parallel region: the bonds with each particle's bond sums (SortedBonds), the contacts,
   /// then each particle's cross-bond shares and contact sums, plate contacts, leapfrog and its
-  /// drift from the anchor, in one pass over the particles.
+  /// drift from the anchor, on the thread of its bond part; without contacts, right after that
+  /// part's bonds (SortedBonds::compute_lanes_and_finish_in_team).
   void integrate_step() {
     using namespace scene;
     const std::size_t interactions = bonds_.size() + contacts_.size();
