@@ -61,7 +61,8 @@ template <class T, int W> auto spring_lanes(T kn, T ks, const int& step) {
 
 template <class T> struct Run {
   std::vector<Vec3<T>> x, w;
-  std::size_t ended = 0; // bonds the law ended
+  std::size_t ended = 0;          // bonds the law ended
+  std::vector<Vec3<T>> shear;     // each bond's spring state at the end, in k order
 };
 
 // the same bits (memcmp: -0 against +0 counts)
@@ -131,7 +132,12 @@ Run<T> run(int threads, bool sorted, int parts, int steps = 120, double particle
     });
   }
   parallel_threshold = saved;
-  return {p.position, p.angular_velocity, made - (sorted ? bonds.size() : list.size())};
+  std::vector<Vec3<T>> shear;
+  if (sorted)
+    for (const Spring<T>& b : bonds.states()) shear.push_back(b.shear);
+  else
+    for (const Spring<T>& b : list.state) shear.push_back(b.shear);
+  return {p.position, p.angular_velocity, made - (sorted ? bonds.size() : list.size()), shear};
 }
 } // namespace sorted_bonds_test
 
@@ -147,6 +153,7 @@ TEMPLATE_TEST_CASE("bonds summed in the bond loop give the incidence sums bit fo
           INFO("threads " << threads << ", parts " << parts << ", particle cost " << cost << ", finish " << finish);
           CHECK(r.x == ref.x);
           CHECK(r.w == ref.w);
+          CHECK(r.shear == ref.shear); // the cross bonds' states too, from their part's copy
         }
 }
 
