@@ -320,9 +320,10 @@ private:
     T dmg = 0;
     std::size_t broken = 0;
     const std::size_t cohesive = bonds_.size();
+    const std::vector<Link>& state = bonds_.states();
     for (std::size_t k = 0; k < bonds_.size(); ++k) {
-      dmg += bonds_.state[k].cpm.omega;
-      broken += bonds_.state[k].cpm.omega >= 0.99 || !bonds_.alive[k];
+      dmg += state[k].cpm.omega;
+      broken += state[k].cpm.omega >= 0.99 || !bonds_.alive[k];
     }
     broken += res_.bonds - cohesive; // deleted bonds
     res_.broken_bonds = broken;
@@ -337,8 +338,9 @@ private:
   void snapshot() {
     if (!hooks_.on_snapshot) return;
     std::vector<T> damage(p_.size(), 0), broken(p_.size(), 0), count(p_.size(), 0);
+    const std::vector<Link>& state = bonds_.states();
     for (std::size_t k = 0; k < bonds_.size(); ++k) {
-      const Link& l = bonds_.state[k];
+      const Link& l = state[k];
       for (int e : {bonds_.pair[k].i, bonds_.pair[k].j}) {
         damage[std::size_t(e)] += l.cpm.omega;
         broken[std::size_t(e)] += l.cpm.omega >= 0.99;
@@ -352,7 +354,7 @@ private:
     for (std::size_t k = 0; k < bonds_.size(); ++k)
       if (bonds_.alive[k]) {
         s.bonds.push_back(bonds_.pair[k]);
-        s.bond_damage.push_back(bonds_.state[k].cpm.omega);
+        s.bond_damage.push_back(state[k].cpm.omega);
       }
     hooks_.on_snapshot(s);
     last_snapshot_ = step_;
@@ -360,11 +362,12 @@ private:
 
   /// One parallel region: the bonds with each particle's bond sums (SortedBonds), the contacts,
   /// then each particle's cross-bond shares and contact sums, plate contacts, leapfrog and its
-  /// drift from the anchor, in one pass over the particles.
+  /// drift from the anchor, on the thread of its bond part; without contacts, right after that
+  /// part's bonds (SortedBonds::compute_lanes_and_finish_in_team).
   void integrate_step() {
     using namespace scene;
     const std::size_t interactions = bonds_.size() + contacts_.size();
-    bonds_.prepare(p_.size(), threads());
+    bonds_.prepare(p_.size(), threads(), particle_cost);
     contacts_.prepare(p_.size());
     if (o_.loading == Loading::plates) {
       bottom_.prepare(p_.size());
@@ -378,11 +381,8 @@ private:
     const auto contact_law = [this](std::size_t k, const SphereContact<T>& g, Link& l) { return contact(k, g, l); };
     const bool contacts = contacts_.size() > 0; // the same on every thread
     parallel_region(std::ptrdiff_t(interactions), [&] {
-      bonds_.compute_lanes_in_team<lanes>(p_, dt_, bond_lanes);
-      if (contacts) contacts_.compute_spheres_in_team(p_, dt_, contact_law);
       T drift = 0; // this thread's largest squared drift, NaN once one is NaN
-      team_for(std::ptrdiff_t(p_.size()), [&](std::ptrdiff_t qq) {
-        const std::size_t q = std::size_t(qq);
+      const auto finish = [&](std::size_t q) {
         bonds_.add_cross(q, p_.force[q], p_.torque[q]);
         if (contacts) {
           V3 f, t;
@@ -397,7 +397,14 @@ private:
         integrate(p_, nw_, dt_, q);
         const T d2 = (p_.position[q] - anchor_[q]).squaredNorm();
         if (!(d2 <= drift) && drift == drift) drift = d2;
-      });
+      };
+      if (contacts) { // the contacts read any particle: every particle moves after them
+        bonds_.compute_lanes_in_team<lanes>(p_, dt_, bond_lanes);
+        contacts_.compute_spheres_in_team(p_, dt_, contact_law);
+        bonds_.team_particles(finish);
+      } else {
+        bonds_.compute_lanes_and_finish_in_team<lanes>(p_, dt_, bond_lanes, finish);
+      }
       drifts_[std::size_t(team_rank())] = drift;
     });
     interaction_steps_ += double(interactions);
@@ -460,6 +467,11 @@ private:
     if (hooks_.stop_requested && hooks_.stop_requested()) { res_.interrupted = true; res_.stop_reason = "interrupted"; return false; }
     return true;
   }
+
+  // a particle's pass in the step (its cross shares, the leapfrog, its drift) against one bond's
+  // geometry and law, for the threads' shares: one thread's timers, 0.88 against 4.30 Gcycles for
+  // 4848 particles and 29387 bonds
+  static constexpr double particle_cost = 1.25;
 
   // bonds side by side in the bond pass: the target's vector width (2 doubles in the baseline
   // x86-64 build, 8 with -march=native on a processor with AVX-512)

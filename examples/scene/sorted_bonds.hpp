@@ -62,8 +62,6 @@ template <class T> struct ParticleView {
 template <class T, class State> class SortedBonds {
 public:
   std::vector<Pair> pair;          // ascending (i, j), i < j
-  std::vector<State> state;
-  std::vector<Vec3<T>> normal;     // last step's normal (sphere geometry)
   std::vector<std::uint8_t> alive; // 0 once the law said keep = false
 
   std::size_t size() const noexcept { return pair.size(); }
@@ -75,26 +73,42 @@ public:
     check::require(pr.i < pr.j && (pair.empty() || pair.back() < pr), "bond order", double(size()),
                    "ascending (i, j) with i < j (bond_pairs' order)");
     pair.push_back(pr);
-    state.push_back(s);
-    normal.push_back(Vec3<T>::Zero());
+    state_.push_back(s);
+    normal_.push_back(Vec3<T>::Zero());
     alive.push_back(1);
     stale_ = true;
   }
 
-  /// Drops the bonds whose law ended them, keeping the order of the others.
-  void compact() {
-    if (compact_alive(pair, state, normal, alive)) stale_ = true;
+  /// The bonds' states by k, the cross bonds' brought in from their part's copy (outside a region).
+  const std::vector<State>& states() {
+    sync();
+    return state_;
   }
 
-  /// Cuts the particles into `parts` parts of about equal bond counts (the threads of the
-  /// region that calls compute_in_team; 1 outside one) after a change of the bonds.
-  void prepare(std::size_t n_particles, int parts) {
+  /// Drops the bonds whose law ended them, keeping the order of the others.
+  void compact() {
+    sync();
+    if (compact_alive(pair, state_, normal_, alive)) {
+      shadow_ = false; // the cross bonds' k change
+      stale_ = true;
+    }
+  }
+
+  /// Cuts the particles into `parts` parts of about equal cost (the threads of the region that
+  /// calls compute_in_team; 1 outside one) after a change of the bonds. A part's cost: the bonds
+  /// it computes, and `particle_cost` bonds' worth for each of its particles (the driver's pass
+  /// over them in team_particles; 0: bonds only).
+  void prepare(std::size_t n_particles, int parts, double particle_cost = 0) {
     parts = std::max(1, parts);
-    if (!stale_ && n_particles_ == n_particles && parts_ == parts) return;
+    if (!stale_ && n_particles_ == n_particles && parts_ == parts && particle_cost_ == particle_cost) return;
     // 32-bit bond and record indices
     check::require(size() < (std::size_t(1) << 31), "bonds", double(size()), "[0, 2^31)");
+    check::require(particle_cost >= 0 && particle_cost < 1e6, "particle cost", particle_cost, "[0, 1e6) bonds");
+    sync(); // the old cross bonds' states, before the new cuts
+    shadow_ = false;
     n_particles_ = n_particles;
     parts_ = parts;
+    particle_cost_ = particle_cost;
     // part t owns particles [cut_[t], cut_[t + 1]) and the bonds whose i it owns, from first_[t].
     // It computes the bonds whose j it owns (its own but the cross ones, and the cross bonds
     // that end in it), so the cuts divide the bonds counted by j evenly: cut by i, the last
@@ -102,13 +116,22 @@ public:
     std::vector<std::size_t> below(n_particles + 1, 0); // below[q]: bonds whose j < q
     for (const Pair& pr : pair) ++below[std::size_t(pr.j) + 1];
     for (std::size_t q = 0; q < n_particles; ++q) below[q + 1] += below[q];
+    // cost(q): of the particles below q and their bonds counted by j; rising with q
+    const auto cost = [&](std::size_t q) { return double(below[q]) + particle_cost * double(q); };
+    const double total = cost(n_particles);
     cut_.assign(std::size_t(parts) + 1, int(n_particles));
     cut_[0] = 0;
     first_.assign(std::size_t(parts) + 1, size());
     first_[0] = 0;
     for (std::size_t t = 1; t < std::size_t(parts); ++t) {
-      const auto q = std::lower_bound(below.begin(), below.end(), size() * t / std::size_t(parts)) - below.begin();
-      cut_[t] = std::max(cut_[t - 1], int(std::min<std::ptrdiff_t>(q, std::ptrdiff_t(n_particles))));
+      const double target = total * double(t) / double(parts);
+      std::size_t lo = 0, hi = n_particles; // the first q with cost(q) >= target
+      while (lo < hi) {
+        const std::size_t mid = lo + (hi - lo) / 2;
+        if (cost(mid) < target) lo = mid + 1;
+        else hi = mid;
+      }
+      cut_[t] = std::max(cut_[t - 1], int(lo));
       first_[t] = std::size_t(std::lower_bound(pair.begin(), pair.end(), cut_[t], [](const Pair& pr, int i) { return pr.i < i; }) -
                               pair.begin());
     }
@@ -127,6 +150,25 @@ public:
       ++out_end_[i];
     }
     record_.resize(r);
+    // the cross bonds' states and normals move to their own arrays, written by j's part alone:
+    // in state_ they would share cache lines with the bonds beside them, which i's part writes
+    // every step, and each such line would go from core to core twice a step
+    if (r > 0) {
+      cross_state_.resize(size());
+      cross_normal_.resize(size());
+      for (const auto& in : incoming_)
+        for (const Incoming& c : in) {
+          cross_state_[c.k] = state_[c.k];
+          cross_normal_[c.k] = normal_[c.k];
+        }
+      shadow_ = true;
+    } else {
+      cross_state_.clear();
+      cross_normal_.clear();
+    }
+    boundary_.clear();
+    for (std::size_t q = 0; q < n_particles; ++q)
+      if (out_end_[q] > out_begin_[q]) boundary_.push_back(std::uint32_t(q));
     stale_ = false;
   }
 
@@ -155,6 +197,46 @@ public:
     });
   }
 
+  /// compute_in_team, then finish(q) once for every particle q as soon as its bond sums are
+  /// complete but for its cross shares (finish adds them with add_cross): before the barrier for
+  /// the particles no other part reads (the most), in its part's pass, while their sums are in
+  /// that thread's cache; after it for the particles other parts read (the i of cross bonds),
+  /// shared among the team. finish must write only to particle q and read no other particle.
+  /// No barrier at the end: the region's end, or a team_barrier() before reading other particles.
+  template <class Law, class Finish> void compute_and_finish_in_team(Particles<T>& p, T dt, Law&& law, Finish&& finish) {
+    team_for(std::ptrdiff_t(parts_), [&](std::ptrdiff_t t) {
+      sum_part(p, std::size_t(t), [dt, local = law](const ParticleView<T>& v, const Arrays& a, const std::uint32_t* ks, std::size_t n,
+                                                    Share* out) ICEFRAC_SCENE_MUTABLE_INLINE {
+        scalar_shares(v, a, dt, local, ks, n, out);
+      });
+      finish_inner(std::size_t(t), finish);
+    });
+    finish_boundary(finish);
+  }
+
+  /// compute_and_finish_in_team with compute_lanes_in_team's law over W bonds at once.
+  template <int W, class LaneLaw, class Finish> void compute_lanes_and_finish_in_team(Particles<T>& p, T dt, LaneLaw&& law, Finish&& finish) {
+    team_for(std::ptrdiff_t(parts_), [&](std::ptrdiff_t t) {
+      sum_part(p, std::size_t(t), [dt, local = law](const ParticleView<T>& v, const Arrays& a, const std::uint32_t* ks, std::size_t n,
+                                                    Share* out) ICEFRAC_SCENE_MUTABLE_INLINE {
+        lane_shares<W>(v, a, dt, local, ks, n, out);
+      });
+      finish_inner(std::size_t(t), finish);
+    });
+    finish_boundary(finish);
+  }
+
+  /// body(q) for every particle q, inside the region of compute_*_in_team after it: each part's
+  /// particles on the thread that computed the part's bonds (team_for's share of the parts), so
+  /// the sums it wrote are read from its own cache and the positions it writes are the ones its
+  /// bonds read next step, not the other thread's. body must write only to particle q. No
+  /// barrier at the end: the region's end, or a team_barrier() before reading other particles.
+  template <class Body> void team_particles(Body&& body) const {
+    team_for_nowait(std::ptrdiff_t(parts_), [&](std::ptrdiff_t t) {
+      for (int q = cut_[std::size_t(t)]; q < cut_[std::size_t(t) + 1]; ++q) body(std::size_t(q));
+    });
+  }
+
   /// Adds to f and t the shares of particle q's cross bonds (after compute_in_team's barrier).
   [[gnu::always_inline]] void add_cross(std::size_t q, Vec3<T>& f, Vec3<T>& t) const noexcept {
     for (std::uint32_t r = out_begin_[q]; r < out_end_[q]; ++r) {
@@ -162,6 +244,9 @@ public:
       t += record_[r].torque;
     }
   }
+
+  /// Part t's particles are [cut(t), cut(t + 1)), t in [0, parts] (after prepare).
+  int cut(int t) const noexcept { return cut_[std::size_t(t)]; }
 
   std::size_t live() const noexcept {
     std::size_t n = 0;
@@ -177,6 +262,26 @@ private:
   struct Incoming {
     std::uint32_t k, record;
   };
+
+  // part t's particles without records: no other part reads them
+  template <class Finish> [[gnu::always_inline]] void finish_inner(std::size_t t, Finish& finish) const {
+    for (int q = cut_[t]; q < cut_[t + 1]; ++q)
+      if (out_end_[std::size_t(q)] == out_begin_[std::size_t(q)]) finish(std::size_t(q));
+  }
+  // after the barrier: the particles with records, shared among the team
+  template <class Finish> [[gnu::always_inline]] void finish_boundary(Finish& finish) const {
+    team_for_nowait(std::ptrdiff_t(boundary_.size()), [&](std::ptrdiff_t m) { finish(std::size_t(boundary_[std::size_t(m)])); });
+  }
+
+  // the cross bonds' states and normals back into state_ and normal_
+  void sync() {
+    if (!shadow_) return;
+    for (const auto& in : incoming_)
+      for (const Incoming& c : in) {
+        state_[c.k] = cross_state_[c.k];
+        normal_[c.k] = cross_normal_[c.k];
+      }
+  }
 
   int part_of(int q) const noexcept {
     return int(std::upper_bound(cut_.begin() + 1, cut_.end() - 1, q) - cut_.begin()) - 1;
@@ -261,7 +366,8 @@ private:
   // j-part on and written when its last bond is done.
   template <class Shares> void sum_part(Particles<T>& particles, std::size_t t, Shares shares) {
     const ParticleView<T> p(particles);
-    const Arrays a{pair.data(), state.data(), normal.data(), alive.data()};
+    const Arrays a{pair.data(), state_.data(), normal_.data(), alive.data()};
+    const Arrays cross{pair.data(), cross_state_.data(), cross_normal_.data(), alive.data()};
     const Pair* const pairs = a.pair;
     const int lo = cut_[t], hi = cut_[t + 1];
     for (int q = lo; q < hi; ++q) {
@@ -275,7 +381,7 @@ private:
     for (std::size_t b0 = 0; b0 < incoming.size(); b0 += block) {
       const std::size_t count = std::min(block, incoming.size() - b0);
       for (std::size_t m = 0; m < count; ++m) ks[m] = incoming[b0 + m].k;
-      shares(p, a, ks, count, share);
+      shares(p, cross, ks, count, share);
       for (std::size_t m = 0; m < count; ++m) {
         const Incoming& in = incoming[b0 + m];
         const Pair pr = pairs[in.k];
@@ -319,13 +425,20 @@ private:
     }
   }
 
+  std::vector<State> state_;
+  std::vector<Vec3<T>> normal_;           // last step's normal (sphere geometry)
+  std::vector<State> cross_state_;        // the cross bonds' states at their k while shadow_ (the rest unused)
+  std::vector<Vec3<T>> cross_normal_;
+  bool shadow_ = false;
   std::vector<int> cut_;                  // part t's particles: [cut_[t], cut_[t + 1])
   std::vector<std::size_t> first_;        // part t's bonds (by i): [first_[t], first_[t + 1])
   std::vector<std::vector<Incoming>> incoming_;
   std::vector<Record> record_;
   std::vector<std::uint32_t> out_begin_, out_end_; // particle q's records, in ascending k
+  std::vector<std::uint32_t> boundary_;            // the particles with records, ascending
   std::size_t n_particles_ = 0;
   int parts_ = 0;
+  double particle_cost_ = 0;
   bool stale_ = true;
 };
 

@@ -11,6 +11,7 @@
 #include <scene/sorted_bonds.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <random>
@@ -60,7 +61,8 @@ template <class T, int W> auto spring_lanes(T kn, T ks, const int& step) {
 
 template <class T> struct Run {
   std::vector<Vec3<T>> x, w;
-  std::size_t ended = 0; // bonds the law ended
+  std::size_t ended = 0;          // bonds the law ended
+  std::vector<Vec3<T>> shear;     // each bond's spring state at the end, in k order
 };
 
 // the same bits (memcmp: -0 against +0 counts)
@@ -68,9 +70,12 @@ template <class T> bool same_bits(const std::vector<Vec3<T>>& a, const std::vect
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3<T>)) == 0;
 }
 
-// sorted: SortedBonds cut into `parts` parts, its bonds in lanes of W when W > 0; else
+// sorted: SortedBonds cut into `parts` parts (a particle weighing particle_cost bonds), its
+// bonds in lanes of W when W > 0, its particles integrated part by part (team_particles), or
+// each as soon as its sums are complete when `finish` (compute_*and_finish_in_team); else
 // Interactions with its incidence sums; `steps` > 60 (bonds end at step 40, go at step 60)
-template <class T, int W = 0> Run<T> run(int threads, bool sorted, int parts, int steps = 120) {
+template <class T, int W = 0>
+Run<T> run(int threads, bool sorted, int parts, int steps = 120, double particle_cost = 0, bool finish = false) {
   set_threads(threads);
   const auto saved = parallel_threshold;
   parallel_threshold = 8; // the parallel paths on this small scene
@@ -100,22 +105,39 @@ template <class T, int W = 0> Run<T> run(int threads, bool sorted, int parts, in
       bonds.compact();
       list.compact();
     }
-    if (sorted) bonds.prepare(p.size(), parts);
+    if (sorted) bonds.prepare(p.size(), parts, particle_cost);
     else list.prepare(p.size());
+    const auto finish_particle = [&](std::size_t q) {
+      bonds.add_cross(q, p.force[q], p.torque[q]);
+      integrate(p, nw, dt, q);
+    };
     parallel_region(std::ptrdiff_t(p.size()), [&] {
+      if (finish) {
+        if constexpr (W > 0) bonds.template compute_lanes_and_finish_in_team<W>(p, dt, lane_law, finish_particle);
+        else bonds.compute_and_finish_in_team(p, dt, law, finish_particle);
+        return;
+      }
       if constexpr (W > 0) bonds.template compute_lanes_in_team<W>(p, dt, lane_law);
       else if (sorted) bonds.compute_in_team(p, dt, law);
       else list.compute_spheres_in_team(p, dt, law);
-      team_for(std::ptrdiff_t(p.size()), [&](std::ptrdiff_t qq) {
-        const std::size_t q = std::size_t(qq);
-        if (sorted) bonds.add_cross(q, p.force[q], p.torque[q]);
-        else list.sum(q, p.force[q], p.torque[q]);
-        integrate(p, nw, dt, q);
-      });
+      if (sorted) {
+        bonds.team_particles(finish_particle);
+      } else {
+        team_for(std::ptrdiff_t(p.size()), [&](std::ptrdiff_t qq) {
+          const std::size_t q = std::size_t(qq);
+          list.sum(q, p.force[q], p.torque[q]);
+          integrate(p, nw, dt, q);
+        });
+      }
     });
   }
   parallel_threshold = saved;
-  return {p.position, p.angular_velocity, made - (sorted ? bonds.size() : list.size())};
+  std::vector<Vec3<T>> shear;
+  if (sorted)
+    for (const Spring<T>& b : bonds.states()) shear.push_back(b.shear);
+  else
+    for (const Spring<T>& b : list.state) shear.push_back(b.shear);
+  return {p.position, p.angular_velocity, made - (sorted ? bonds.size() : list.size()), shear};
 }
 } // namespace sorted_bonds_test
 
@@ -124,12 +146,47 @@ TEMPLATE_TEST_CASE("bonds summed in the bond loop give the incidence sums bit fo
   const sorted_bonds_test::Run<T> ref = sorted_bonds_test::run<T>(1, false, 1);
   REQUIRE(ref.x.size() > 50);
   for (int threads : {1, 2})
+    for (int parts : {1, 2, 3})
+      for (double cost : {0.0, 1.25}) // the cuts move with the particles' weight, the bits do not
+        for (bool finish : {false, true}) { // nor do they when each particle moves once its sums are done
+          const sorted_bonds_test::Run<T> r = sorted_bonds_test::run<T>(threads, true, parts, 120, cost, finish);
+          INFO("threads " << threads << ", parts " << parts << ", particle cost " << cost << ", finish " << finish);
+          CHECK(r.x == ref.x);
+          CHECK(r.w == ref.w);
+          CHECK(r.shear == ref.shear); // the cross bonds' states too, from their part's copy
+        }
+}
+
+TEST_CASE("the parts share the bonds by j and the weighted particles evenly", "[scene]") {
+  const auto spheres = along_curve(fill_shape(Shape<double>::cylinder(0.012, 0.012), 1e-3, 0.1, 7, 200));
+  SortedBonds<double, int> bonds;
+  for (const Pair& pr : bond_pairs(spheres, 1.5)) bonds.add(pr, 0);
+  const std::size_t n = spheres.size();
+  REQUIRE(n > 50);
+  std::vector<std::size_t> as_j(n, 0); // each particle's bonds as j: the bonds its part computes
+  std::size_t most = 0;
+  for (const Pair& pr : bonds.pair) most = std::max(most, ++as_j[std::size_t(pr.j)]);
+  for (double cost : {0.0, 1.25, 1e3})
     for (int parts : {1, 2, 3}) {
-      const sorted_bonds_test::Run<T> r = sorted_bonds_test::run<T>(threads, true, parts);
-      INFO("threads " << threads << ", parts " << parts);
-      CHECK(r.x == ref.x);
-      CHECK(r.w == ref.w);
+      INFO("particle cost " << cost << ", parts " << parts);
+      bonds.prepare(n, parts, cost);
+      const double total = double(bonds.size()) + cost * double(n), share = total / parts;
+      REQUIRE(bonds.cut(0) == 0);
+      REQUIRE(bonds.cut(parts) == int(n));
+      for (int t = 0; t < parts; ++t) {
+        REQUIRE(bonds.cut(t) <= bonds.cut(t + 1));
+        double c = cost * double(bonds.cut(t + 1) - bonds.cut(t));
+        for (int q = bonds.cut(t); q < bonds.cut(t + 1); ++q) c += double(as_j[std::size_t(q)]);
+        // each cut lands on the first particle that reaches its share: off by one particle at most
+        CHECK(std::abs(c - share) <= 2 * (double(most) + cost));
+      }
     }
+  // every particle once, part by part in ascending order, outside a region on this thread
+  bonds.prepare(n, 3, 1.25);
+  std::vector<std::size_t> seen;
+  bonds.team_particles([&](std::size_t q) { seen.push_back(q); });
+  REQUIRE(seen.size() == n);
+  for (std::size_t q = 0; q < n; ++q) CHECK(seen[q] == q);
 }
 
 TEMPLATE_TEST_CASE("bonds computed in SIMD lanes give the scalar bond pass's bits", "[scene][determinism][lanes]", float, double) {
@@ -154,6 +211,8 @@ TEMPLATE_TEST_CASE("bonds computed in SIMD lanes give the scalar bond pass's bit
   // short group repeats a bond in its inactive lanes
   constexpr int native = int(stdx::native_simd<T>::size());
   check(sbt::run<T, native>(2, true, 3, steps), native, 2, 3);
+  check(sbt::run<T, native>(2, true, 2, steps, 1.25, true), native, 2, 2); // each particle moved once its sums are done
+  check(sbt::run<T, native>(1, true, 3, steps, 1.25, true), native, 1, 3);
   check(sbt::run<T, 2>(1, true, 1, steps), 2, 1, 1);
   check(sbt::run<T, 4>(1, true, 3, steps), 4, 1, 3);
   check(sbt::run<T, 8>(1, true, 2, steps), 8, 1, 2);
