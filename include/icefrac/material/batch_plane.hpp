@@ -4,7 +4,7 @@
 // the main plane's return crosses the tension cap, to the sigma_1 cap alone: ImplicitReturn's
 // sequence for them in SIMD lanes, bit for bit. principal() with directions
 // (core/principal_lanes.hpp); the regions of return_to_mohr_coulomb up to the second set tried
-// (the plane set of mohr_coulomb_plane_set, try_plane_set's one-plane solve and, where it fails,
+// (the planes of mohr_coulomb_planes, try_plane_set's one-plane solve and, where it fails,
 // next_region's edge with small_solve's two-plane pivoting, elimination and back substitution, or
 // the cap's one-plane solve, each with the closed-form overstress of Phi = F and the set's tests);
 // the rebuild from_principal, the plastic strain, the dissipation and Material's output check. A
@@ -48,15 +48,15 @@ template <class T> struct EdgeSolve {
   T x1[2]{};                ///< the solved unit column: lambda = x0 - phi x1
   T w = 0, growth = 1;      ///< sum of x1; the largest entry over the smallest pivot
   T Dg[2][3]{};             ///< D g of plane 0 and of `other`
-  template <int n> EdgeSolve(const PlaneSet<T, n>& s, int other_) noexcept : other(other_) {
+  template <class Planes> EdgeSolve(const Planes& s, int other_) noexcept : other(other_) {
     const int idx[2] = {0, other};
     Eigen::Matrix<T, 4, 4> A;
     Eigen::Matrix<T, 4, 2> B;
     for (int r = 0; r < 2; ++r) {
-      for (int c = 0; c < 2; ++c) A(r, c) = s.a[idx[r]].dot(s.Dg[idx[c]]);
+      for (int c = 0; c < 2; ++c) A(r, c) = s.dot(idx[r], s.D_flow(idx[c]));
       B(r, 0) = T(0);
       B(r, 1) = T(1);
-      for (int i = 0; i < 3; ++i) Dg[r][i] = s.Dg[idx[r]][i];
+      for (int i = 0; i < 3; ++i) Dg[r][i] = s.D_flow(idx[r])[i];
     }
     Eigen::Matrix<T, 4, 4> Aw = A;
     T g = T(1);
@@ -106,22 +106,22 @@ template <class V, int n> struct PlaneLanes {
 private:
   template <class Y>
   PlaneLanes(const Y& y, const IsotropicElastic<T>& el, const Mat3<T>& De) noexcept
-      : PlaneLanes(mohr_coulomb_plane_set(y, Vec3<T>(Vec3<T>::Zero()), De), el, De) {} // the trial-free parts
-  PlaneLanes(const PlaneSet<T, n>& s, const IsotropicElastic<T>& el, const Mat3<T>& De) noexcept
+      : PlaneLanes(mohr_coulomb_planes(y, Vec3<T>(Vec3<T>::Zero()), De), el, De) {} // the trial-free parts
+  PlaneLanes(const MohrCoulombPlanes<T, n>& s, const IsotropicElastic<T>& el, const Mat3<T>& De) noexcept
       : edge{EdgeSolve<T>(s, 1), EdgeSolve<T>(s, 2)} {
-    a = s.a[0][0];
-    b = s.a[0][2];
-    k = s.offset[0];
-    if constexpr (n > 3) cut = s.offset[3];
-    for (int i = 0; i < 3; ++i) Dg0[i] = s.Dg[0][i];
-    A00 = s.a[0].dot(s.Dg[0]); // try_plane_set's A(0, 0)
+    a = s.a;
+    b = s.b;
+    k = s.k;
+    if constexpr (n > 3) cut = s.cut;
+    for (int i = 0; i < 3; ++i) Dg0[i] = s.D_flow(0)[i];
+    A00 = s.dot(0, s.D_flow(0)); // try_plane_set's A(0, 0)
     B01 = T(1) / A00;
     D_max = De.cwiseAbs().maxCoeff();
     usable = std::abs(A00) > T(64) * std::numeric_limits<T>::epsilon() * std::abs(A00) && B01 > T(0);
     if constexpr (n > 3) {
-      cap_A = s.a[3].dot(s.Dg[3]);
+      cap_A = s.dot(3, s.D_flow(3));
       cap_B01 = T(1) / cap_A;
-      for (int i = 0; i < 3; ++i) cap_Dg[i] = s.Dg[3][i];
+      for (int i = 0; i < 3; ++i) cap_Dg[i] = s.D_flow(3)[i];
       cap_usable = std::abs(cap_A) > T(64) * std::numeric_limits<T>::epsilon() * std::abs(cap_A) && cap_B01 > T(0);
     }
     two_G = T(2) * el.shear(); // IsotropicElastic::strain_rate's divisor and volumetric factor
@@ -168,7 +168,7 @@ typename V::mask_type plane_lanes(const PlaneLanes<V, n>& c, typename V::mask_ty
   if (stdx::none_of(take)) return take;
   const V(&p)[3] = pr.values;
   const V a(c.a), b(c.b), k(c.k), cut(c.cut);
-  // mohr_coulomb_plane_set: f_0 and the tolerances
+  // mohr_coulomb_planes: f_0 and the tolerances
   const V f0 = (a * p[0] + b * p[2]) - k;
   V scale = stdx::max(stdx::max(stdx::abs(p[0]), stdx::abs(p[1])), stdx::abs(p[2]));
   scale = stdx::max(scale, V(std::abs(c.k)));

@@ -47,19 +47,26 @@ template <class T, int N, class PartDerivatives> struct StressSensitivity {
 /// No sensitivity asked (a surface without internal variables).
 struct NoSensitivity {};
 
+/// The members of a mask (std::popcount, inline: without -mpopcnt that is a library call).
+constexpr int set_size(unsigned m) noexcept {
+  m = m - ((m >> 1) & 0x55555555u);
+  m = (m & 0x33333333u) + ((m >> 2) & 0x33333333u);
+  return int((((m + (m >> 4)) & 0x0F0F0F0Fu) * 0x01010101u) >> 24);
+}
+
 /// All masks of n bits with 1..max_active_surfaces members, by size, then value.
 template <int n> constexpr auto active_set_order() noexcept {
   constexpr int count = [] {
     int c = 0;
     for (unsigned m = 1; m < (1u << n); ++m)
-      if (std::popcount(m) <= max_active_surfaces) ++c;
+      if (set_size(m) <= max_active_surfaces) ++c;
     return c;
   }();
   std::array<unsigned, count> out{};
   int k = 0;
   for (int size = 1; size <= max_active_surfaces; ++size)
     for (unsigned m = 1; m < (1u << n); ++m)
-      if (std::popcount(m) == size) out[k++] = m;
+      if (set_size(m) == size) out[k++] = m;
   return out;
 }
 

@@ -18,7 +18,6 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <cmath>
 #include <limits>
 #include <type_traits>
@@ -37,38 +36,97 @@ template <class Y> inline constexpr bool has_mohr_coulomb_regions = false;
 template <class T> inline constexpr bool has_mohr_coulomb_regions<MohrCoulomb<T, SharpCorners>> = true;
 template <class T> inline constexpr bool has_mohr_coulomb_regions<WithTensionCutoff<MohrCoulomb<T, SharpCorners>>> = true;
 
-/// plane_set for the Mohr-Coulomb planes, bit for bit: the products with the zero entries of the
-/// normals and flows add exact zeros, so they are left out.
-template <class Y, class T> PlaneSet<T, Y::plane_count> mohr_coulomb_plane_set(const Y& y, const Vec3<T>& trial, const Mat3<T>& De) noexcept {
-  constexpr int n = Y::plane_count;
-  PlaneSet<T, n> s;
-  const auto p0 = yield_traits<Y>::plane(y, 0);
-  const T a = p0.normal[0], b = p0.normal[2], ga = p0.flow[0], gb = p0.flow[2], k = p0.offset;
-  const Vec3<T> d0 = De.col(0), d1 = De.col(1), d2 = De.col(2);
-  s.a[0] = Vec3<T>(a, 0, b);
-  s.a[1] = Vec3<T>(0, a, b);
-  s.a[2] = Vec3<T>(a, b, 0);
-  s.Dg[0] = d0 * ga + d2 * gb;
-  s.Dg[1] = d1 * ga + d2 * gb;
-  s.Dg[2] = d0 * ga + d1 * gb;
-  s.f[0] = (a * trial[0] + b * trial[2]) - k;
-  s.f[1] = (a * trial[1] + b * trial[2]) - k;
-  s.f[2] = (a * trial[0] + b * trial[1]) - k;
-  s.offset[0] = s.offset[1] = s.offset[2] = k;
-  T scale = std::max(trial.cwiseAbs().maxCoeff(), std::abs(k));
-  if constexpr (n > 3) {
-    const T cut = yield_traits<Y>::plane(y, 3).offset;
-    for (int i = 0; i < 3; ++i) {
-      s.a[3 + i] = Vec3<T>::Unit(i);
-      s.Dg[3 + i] = De.col(i);
-      s.f[3 + i] = trial[i] - cut;
-      s.offset[3 + i] = cut;
+/// The Mohr-Coulomb planes (and the cap) at a trial point, from the main plane's two entries:
+/// plane 0 is a sigma_1 + b sigma_3, plane 1 a sigma_2 + b sigma_3, plane 2 a sigma_1 + b sigma_2,
+/// plane 3 + i sigma_i. PlaneSet's values bit for bit: the products with a normal's zero entries
+/// add exact zeros, so they are left out; the normals and D g are formed where a set reads them
+/// (most returns read one plane's), not stored; each inlined, so that a set's planes fold.
+template <class T, int n> struct MohrCoulombPlanes {
+  static constexpr int count = n;
+  T a = 0, b = 0, ga = 0, gb = 0; // the main plane's normal and flow entries
+  T k = 0, cut = 0;               // its offset and the cap's [Pa]
+  const Mat3<T>* D = nullptr;     // the principal stiffness
+  std::array<T, n> f;             // f at the trial [Pa]
+  T tol_f, tol_l;                 // tolerances on f [Pa] and on the multipliers
+  [[gnu::always_inline]] T dot(int i, const Vec3<T>& v) const noexcept { ///< normal i . v
+    switch (i) {
+    case 0: return a * v[0] + b * v[2];
+    case 1: return a * v[1] + b * v[2];
+    case 2: return a * v[0] + b * v[1];
+    default: return v[i - 3];
     }
-    scale = std::max(scale, std::abs(cut));
+  }
+  [[gnu::always_inline]] Vec3<T> normal(int i) const noexcept {
+    switch (i) {
+    case 0: return Vec3<T>(a, 0, b);
+    case 1: return Vec3<T>(0, a, b);
+    case 2: return Vec3<T>(a, b, 0);
+    default: return Vec3<T>::Unit(i - 3);
+    }
+  }
+  [[gnu::always_inline]] Vec3<T> D_flow(int i) const noexcept { ///< D times flow i
+    switch (i) {
+    case 0: return D->col(0) * ga + D->col(2) * gb;
+    case 1: return D->col(1) * ga + D->col(2) * gb;
+    case 2: return D->col(0) * ga + D->col(1) * gb;
+    default: return D->col(i - 3);
+    }
+  }
+  [[gnu::always_inline]] std::array<T, n> values(const Vec3<T>& sig) const noexcept { ///< every plane's f at sig
+    std::array<T, n> fs;
+    for (int i = 0; i < 3; ++i) fs[i] = dot(i, sig) - k;
+    for (int i = 3; i < n; ++i) fs[i] = sig[i - 3] - cut;
+    return fs;
+  }
+};
+
+/// The planes of a surface with has_mohr_coulomb_regions at a trial point (De outlives them).
+template <class Y, class T>
+MohrCoulombPlanes<T, Y::plane_count> mohr_coulomb_planes(const Y& y, const Vec3<T>& trial, const Mat3<T>& De) noexcept {
+  constexpr int n = Y::plane_count;
+  MohrCoulombPlanes<T, n> s;
+  const auto p0 = yield_traits<Y>::plane(y, 0);
+  s.a = p0.normal[0];
+  s.b = p0.normal[2];
+  s.ga = p0.flow[0];
+  s.gb = p0.flow[2];
+  s.k = p0.offset;
+  s.D = &De;
+  for (int i = 0; i < 3; ++i) s.f[i] = s.dot(i, trial) - s.k;
+  T scale = std::max(trial.cwiseAbs().maxCoeff(), std::abs(s.k));
+  if constexpr (n > 3) {
+    s.cut = yield_traits<Y>::plane(y, 3).offset;
+    for (int i = 0; i < 3; ++i) s.f[3 + i] = trial[i] - s.cut;
+    scale = std::max(scale, std::abs(s.cut));
   }
   s.tol_f = T(256) * std::numeric_limits<T>::epsilon() * scale;
   s.tol_l = s.tol_f / De.cwiseAbs().maxCoeff();
   return s;
+}
+
+/// The plane indices of a mask known at compile time, lowest first, as try_active_set reads them
+/// (so that every plane's entries are constants of the solve).
+template <unsigned mask> struct Members {
+  static constexpr std::array<int, set_size(mask)> idx = [] {
+    std::array<int, set_size(mask)> out{};
+    int k = 0;
+    for (int i = 0; i < 32; ++i)
+      if ((mask >> i) & 1u) out[k++] = i;
+    return out;
+  }();
+  constexpr int operator[](int r) const noexcept { return idx[r]; }
+};
+
+/// The regions the walk below meets most (the main plane, its two edges, the sigma_1 cap, the
+/// cap with the main plane, the sigma_1 = sigma_2 cap edge, an edge with the cap), each solved
+/// with its planes fixed at compile time; any other set by the run-time mask. The same solve.
+template <unsigned... common, class Planes, class Inelastic, class T, class Sens>
+PlaneSetTest try_region(const Planes& s, unsigned mask, const Inelastic& inel, T eta, const Vec3<T>& trial, bool want_Q,
+                        PrincipalReturn<T>& out, Sens* sens) noexcept {
+  PlaneSetTest t;
+  const bool fixed = ((mask == common && (t = try_active_set<set_size(common)>(s, Members<common>{}, common, inel, eta, trial, want_Q, out, sens), true)) || ...);
+  if (!fixed) t = try_plane_set(s, inel, eta, trial, mask, want_Q, out, sens);
+  return t;
 }
 
 /// The next region after a failed set: a return above the sextant's upper edge (sigma_2 >
@@ -96,7 +154,7 @@ template <class Y> constexpr unsigned next_region(unsigned mask, const PlaneSetT
     if (!yield_traits<Y>::plausible_active_set(next) && (mask & 8u) && ((mask & 2u) || (mask & 16u))) next = mask ^ 2u ^ 16u;
   }
   next &= (1u << Y::plane_count) - 1u;
-  if (next == mask || std::popcount(next) > max_active_surfaces || !yield_traits<Y>::plausible_active_set(next)) return 0u;
+  if (next == mask || set_size(next) > max_active_surfaces || !yield_traits<Y>::plausible_active_set(next)) return 0u;
   return next;
 }
 
@@ -105,7 +163,7 @@ template <class Y, class Inelastic, class T, class Sens = NoSensitivity>
 PrincipalReturn<T> return_to_mohr_coulomb(const Y& y, const Inelastic& inel, const Vec3<T>& trial, const Mat3<T>& De, T eta,
                                           bool want_Q, Sens* sens = nullptr) noexcept {
   constexpr int n = Y::plane_count;
-  const auto s = mohr_coulomb_plane_set(y, trial, De);
+  const auto s = mohr_coulomb_planes(y, trial, De);
   PrincipalReturn<T> out;
   out.stress = trial;
   if (*std::max_element(s.f.begin(), s.f.end()) <= s.tol_f) return out; // on the surface to rounding: no flow
@@ -114,7 +172,9 @@ PrincipalReturn<T> return_to_mohr_coulomb(const Y& y, const Inelastic& inel, con
   unsigned mask = s.f[0] > s.tol_f ? 1u : (cap_violated ? 8u : 0u);
   PlaneSetTest main_plane;
   for (int region = 0; region < 5 && mask; ++region) {
-    PlaneSetTest t = try_plane_set<true>(s, inel, eta, trial, mask, want_Q, out, sens);
+    PlaneSetTest t;
+    if constexpr (n > 3) t = try_region<1u, 3u, 5u, 8u, 9u, 11u, 13u, 24u>(s, mask, inel, eta, trial, want_Q, out, sens);
+    else t = try_region<1u, 3u, 5u>(s, mask, inel, eta, trial, want_Q, out, sens);
     if (t.accepted) return out;
     if (mask == 1u && cap_violated && (t.outside & 8u)) { // beyond the cap: the cap's own return next
       main_plane = t;

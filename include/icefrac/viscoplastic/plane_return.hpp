@@ -22,11 +22,21 @@
 
 namespace icefrac::detail {
 
-/// The planes at a trial point.
+/// The planes at a trial point. try_active_set reads a plane set through dot, normal, D_flow and values
+/// (mohr_coulomb_return.hpp's MohrCoulombPlanes is the other one).
 template <class T, int n> struct PlaneSet {
+  static constexpr int count = n;
   std::array<Vec3<T>, n> a, Dg; // normals, D times flows
   std::array<T, n> f, offset;    // f at the trial, offsets [Pa]
   T tol_f, tol_l;                // tolerances on f [Pa] and on the multipliers
+  T dot(int i, const Vec3<T>& v) const noexcept { return a[i].dot(v); } ///< normal i . v
+  const Vec3<T>& normal(int i) const noexcept { return a[i]; }
+  const Vec3<T>& D_flow(int i) const noexcept { return Dg[i]; } ///< D times flow i
+  std::array<T, n> values(const Vec3<T>& sig) const noexcept { ///< every plane's f at sig
+    std::array<T, n> fs;
+    for (int i = 0; i < n; ++i) fs[i] = a[i].dot(sig) - offset[i];
+    return fs;
+  }
 };
 
 /// The planes of Y at a trial point, and the tolerances of the return to them.
@@ -56,39 +66,37 @@ struct PlaneSetTest {
   int negative = -1;                 // the plane of the most negative multiplier, if one is
 };
 
-/// The return to the planes of `mask` and its tests: the multipliers' signs, the order
-/// sigma_1 >= sigma_2 >= sigma_3 (the planes describe the surface near the sorted sextant), the
-/// planes outside the set; Q and d sigma/dq when it passes. `mohr_coulomb`: the planes' values at
-/// the return from their nonzero entries (mohr_coulomb_return.hpp's layout).
-template <bool mohr_coulomb = false, class Inelastic, class T, int n, class Sens = NoSensitivity>
-PlaneSetTest try_plane_set(const PlaneSet<T, n>& s, const Inelastic& inel, T eta, const Vec3<T>& trial, unsigned mask, bool want_Q,
-                           PrincipalReturn<T>& out, Sens* sens = nullptr) noexcept {
+/// The return to the planes idx[0..K) (the members of `mask`) and its tests: the multipliers' signs,
+/// the order sigma_1 >= sigma_2 >= sigma_3 (the planes describe the surface near the sorted
+/// sextant), the planes outside the set; Q and d sigma/dq when it passes. K is fixed so that the
+/// K x K solve and its loops unroll; small_solve's operations do not depend on the storage size.
+template <int K, class Planes, class Members, class Inelastic, class T, class Sens = NoSensitivity>
+PlaneSetTest try_active_set(const Planes& s, const Members& idx, unsigned mask, const Inelastic& inel, T eta,
+                            const Vec3<T>& trial, bool want_Q, PrincipalReturn<T>& out, Sens* sens = nullptr) noexcept {
   constexpr bool sensitivity = !std::is_same_v<Sens, NoSensitivity>;
+  constexpr int n = Planes::count;
   PlaneSetTest t;
   ++out.work.active_sets;
-  int idx[max_active_surfaces], k = 0;
-  for (unsigned m = mask; m != 0u; m &= m - 1u) idx[k++] = std::countr_zero(m);
-  Eigen::Matrix<T, 4, 4> A;
-  Eigen::Matrix<T, 4, 2> B;
-  for (int r = 0; r < k; ++r) {
-    for (int c = 0; c < k; ++c) A(r, c) = s.a[idx[r]].dot(s.Dg[idx[c]]);
+  std::array<Vec3<T>, K> Dg;
+  for (int r = 0; r < K; ++r) Dg[r] = s.D_flow(idx[r]);
+  Eigen::Matrix<T, K, K> A;
+  Eigen::Matrix<T, K, 2> B;
+  for (int r = 0; r < K; ++r) {
+    for (int c = 0; c < K; ++c) A(r, c) = s.dot(idx[r], Dg[c]);
     B(r, 0) = s.f[idx[r]];
     B(r, 1) = T(1);
   }
-  Eigen::Matrix<T, 4, 4> A_saved; // (the leading k x k block is all that is read)
-  if (want_Q || sensitivity)
-    for (int r = 0; r < k; ++r)
-      for (int c = 0; c < k; ++c) A_saved(r, c) = A(r, c);
+  const Eigen::Matrix<T, K, K> A_saved = A;
   T growth = T(1);
-  if (k == 1) { // small_solve's operations for one plane: no pivoting, no elimination
+  if constexpr (K == 1) { // small_solve's operations for one plane: no pivoting, no elimination
     if (!(std::abs(A(0, 0)) > T(64) * std::numeric_limits<T>::epsilon() * std::abs(A(0, 0)))) return t;
     B(0, 0) = B(0, 0) / A(0, 0);
     B(0, 1) = B(0, 1) / A(0, 0);
-  } else if (!small_solve<T, 4, 2>(A, B, k, 2, &growth)) {
+  } else if (!small_solve_inline<T, K, 2>(A, B, K, 2, &growth)) {
     return t;
   }
   T u = 0, w = 0;
-  for (int r = 0; r < k; ++r) {
+  for (int r = 0; r < K; ++r) {
     u += B(r, 0);
     w += B(r, 1);
   }
@@ -98,33 +106,24 @@ PlaneSetTest try_plane_set(const PlaneSet<T, n>& s, const Inelastic& inel, T eta
   bool ok = true;
   Vec3<T> sig = trial;
   T most_negative = -s.tol_l;
-  for (int r = 0; r < k; ++r) {
+  for (int r = 0; r < K; ++r) {
     const T lam = B(r, 0) - phi * B(r, 1);
     if (lam < -s.tol_l) ok = false;
     if (lam < most_negative) {
       most_negative = lam;
       t.negative = idx[r];
     }
-    sig -= lam * s.Dg[idx[r]];
+    sig -= lam * Dg[r];
   }
   // the order must survive the return to the solve's rounding (nearly parallel planes, phi -> 90
   // deg, amplify it at their edges)
   const T tol_order = s.tol_f * growth;
   t.above = sig[0] < sig[1] - tol_order;
   t.below = sig[1] < sig[2] - tol_order;
-  std::array<T, n> fs;
-  if constexpr (mohr_coulomb) { // from the nonzero entries: the zeros' products add exact zeros
-    const T a = s.a[0][0], b = s.a[0][2];
-    fs[0] = (a * sig[0] + b * sig[2]) - s.offset[0];
-    fs[1] = (a * sig[1] + b * sig[2]) - s.offset[1];
-    fs[2] = (a * sig[0] + b * sig[1]) - s.offset[2];
-    for (int i = 3; i < n; ++i) fs[i] = sig[i - 3] - s.offset[i];
-  } else {
-    for (int i = 0; i < n; ++i) fs[i] = s.a[i].dot(sig) - s.offset[i];
-  }
+  const std::array<T, n> fs = s.values(sig);
   T worst = phi + s.tol_f;
-  for (unsigned m = ~mask & ((1u << n) - 1u); m != 0u; m &= m - 1u) {
-    const int i = std::countr_zero(m);
+  for (int i = 0; i < n; ++i) {
+    if ((mask >> i) & 1u) continue;
     if (fs[i] > phi + s.tol_f) {
       t.outside |= 1u << i;
       if (fs[i] > worst) {
@@ -145,30 +144,50 @@ PlaneSetTest try_plane_set(const PlaneSet<T, n>& s, const Inelastic& inel, T eta
       const T d = inel.overstress_derivative(phi);
       kappa = d > T(0) ? eta / d : eta / std::numeric_limits<T>::epsilon();
     }
-    Eigen::Matrix<T, 4, 4> M;
-    for (int r = 0; r < k; ++r)
-      for (int c = 0; c < k; ++c) M(r, c) = A_saved(r, c) + kappa;
+    Eigen::Matrix<T, K, K> M;
+    for (int r = 0; r < K; ++r)
+      for (int c = 0; c < K; ++c) M(r, c) = A_saved(r, c) + kappa;
     if constexpr (sensitivity) { // M dlambda = df/dq, d sigma/dq = -sum Dg dlambda
       constexpr int nq = decltype(sens->stress_by_internal)::ColsAtCompileTime;
       const auto dfdq = sens->part_derivatives(sig);
-      Eigen::Matrix<T, 4, 4> Mq = M;
-      Eigen::Matrix<T, 4, nq> L;
-      for (int r = 0; r < k; ++r) L.row(r) = dfdq.row(idx[r]);
+      Eigen::Matrix<T, K, K> Mq = M;
+      Eigen::Matrix<T, K, nq> L;
+      for (int r = 0; r < K; ++r) L.row(r) = dfdq.row(idx[r]);
       sens->stress_by_internal.setZero();
-      if (small_solve<T, 4, nq>(Mq, L, k, nq))
-        for (int r = 0; r < k; ++r) sens->stress_by_internal -= s.Dg[idx[r]] * L.row(r);
+      if (small_solve_inline<T, K, nq>(Mq, L, K, nq))
+        for (int r = 0; r < K; ++r) sens->stress_by_internal -= Dg[r] * L.row(r);
     }
     if (want_Q) {
-      Eigen::Matrix<T, 4, 3> X;
-      for (int r = 0; r < k; ++r) X.row(r) = s.a[idx[r]].transpose();
-      if (small_solve<T, 4, 3>(M, X, k, 3)) {
+      Eigen::Matrix<T, K, 3> X;
+      for (int r = 0; r < K; ++r) X.row(r) = s.normal(idx[r]).transpose();
+      if (small_solve_inline<T, K, 3>(M, X, K, 3)) {
         Mat3<T> Q = Mat3<T>::Identity();
-        for (int r = 0; r < k; ++r) Q -= s.Dg[idx[r]] * X.row(r);
+        for (int r = 0; r < K; ++r) Q -= Dg[r] * X.row(r);
         out.Q = Q;
       }
     }
   }
   return t;
+}
+
+/// try_active_set for a mask known only at run time (the enumeration, and the regions' rare sets).
+template <class Planes, class Inelastic, class T, class Sens = NoSensitivity>
+PlaneSetTest try_plane_set(const Planes& s, const Inelastic& inel, T eta, const Vec3<T>& trial, unsigned mask, bool want_Q,
+                           PrincipalReturn<T>& out, Sens* sens = nullptr) noexcept {
+  std::array<int, max_active_surfaces> idx{};
+  int k = 0;
+  for (unsigned m = mask; m != 0u && k < max_active_surfaces; m &= m - 1u) idx[k++] = std::countr_zero(m);
+  auto first = [&]<int K>() {
+    std::array<int, K> head;
+    for (int r = 0; r < K; ++r) head[r] = idx[r];
+    return try_active_set<K>(s, head, mask, inel, eta, trial, want_Q, out, sens);
+  };
+  switch (k) {
+  case 1: return first.template operator()<1>();
+  case 2: return first.template operator()<2>();
+  case 3: return first.template operator()<3>();
+  default: return first.template operator()<4>();
+  }
 }
 
 /// Return to the planes of Y (no smooth part), trial principal stresses sorted.

@@ -14,9 +14,12 @@ namespace icefrac::detail {
 
 /// Gaussian elimination with partial pivoting on the leading n x n block, rhs columns in place.
 /// Returns false when a pivot is below tol times the largest entry (singular active set);
-/// `growth`, if given, is raised to the largest entry over the smallest pivot.
+/// `growth`, if given, is raised to the largest entry over the smallest pivot. Always inlined,
+/// for the callers whose n and ncols are constants (the loops then unroll); small_solve below
+/// is the same elimination as a call.
 template <class T, int N, int C>
-bool small_solve(Eigen::Matrix<T, N, N>& A, Eigen::Matrix<T, N, C>& B, int n, int ncols, T* growth = nullptr) noexcept {
+[[gnu::always_inline]] inline bool small_solve_inline(Eigen::Matrix<T, N, N>& A, Eigen::Matrix<T, N, C>& B, int n, int ncols,
+                                                      T* growth = nullptr) noexcept {
   T amax = T(0);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) amax = std::max(amax, std::abs(A(i, j)));
@@ -48,6 +51,12 @@ bool small_solve(Eigen::Matrix<T, N, N>& A, Eigen::Matrix<T, N, C>& B, int n, in
     }
   }
   return true;
+}
+
+/// small_solve_inline as a call (the sizes known at run time).
+template <class T, int N, int C>
+bool small_solve(Eigen::Matrix<T, N, N>& A, Eigen::Matrix<T, N, C>& B, int n, int ncols, T* growth = nullptr) noexcept {
+  return small_solve_inline<T, N, C>(A, B, n, ncols, growth);
 }
 
 /// The adjugate of the leading 3x3 block of A, by cofactors (A^-1 = adj / det when det is not

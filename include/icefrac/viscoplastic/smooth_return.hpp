@@ -188,7 +188,7 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
       {
         unsigned from = 0u;
         for (unsigned sub = (mask - 1u) & mask; sub != 0u; sub = (sub - 1u) & mask)
-          if (warm[sub] && std::popcount(sub) > std::popcount(from)) from = sub;
+          if (warm[sub] && set_size(sub) > set_size(from)) from = sub;
         if (from != 0u) {
           sig = warm_sig[from];
           for (int c = 0; c < k; ++c) lam[c] = (from & (1u << idx[c])) ? warm_lam[from][idx[c]] : T(0);
