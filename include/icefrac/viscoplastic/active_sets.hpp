@@ -104,7 +104,8 @@ template <class T> Mat3<T> principal_stiffness(T K, T G) noexcept {
 
 /// The scalar equation Phi(phi) = eta (u - w phi) for the overstress phi of a linear active set
 /// (Lambda = u - w phi is the multiplier sum); closed form for Phi = F, else safeguarded Newton.
-template <class T, class Inelastic> T solve_overstress(const Inelastic& inel, T eta, T u, T w, T tol, int& iters) noexcept {
+/// Inlined: every active set's solve ends in it, and for Phi = F it is a few operations.
+template <class T, class Inelastic> [[gnu::always_inline]] inline T solve_overstress(const Inelastic& inel, T eta, T u, T w, T tol, int& iters) noexcept {
   if (eta == T(0)) return T(0);
   T phi = eta * u / (T(1) + eta * w); // exact for Phi = F
   const T hi = u / w;

@@ -66,9 +66,10 @@ template <class T, int N> struct FrozenReturn {
 
 /// principal_return at a surface without internal variables, with its documented fallback: where
 /// no active set of the planes is consistent (psi = 0 beyond the apex), the hydrostatic point below
-/// the apex (Status::degenerate). The smooth return sets its own fallback.
+/// the apex (Status::degenerate). The smooth return sets its own fallback. The principal return
+/// itself, not a FrozenReturn: without internal variables that would be a copy of it.
 template <class Y, class Inelastic, class T, class Sens = NoSensitivity>
-FrozenReturn<T, 0> frozen_return(const Y& y, const Inelastic& inel, const Vec3<T>& trial, const Mat3<T>& De, T eta,
+PrincipalReturn<T> frozen_return(const Y& y, const Inelastic& inel, const Vec3<T>& trial, const Mat3<T>& De, T eta,
                                  bool want_Q, Sens* sens = nullptr) noexcept {
   auto ret = principal_return(y, inel, trial, De, eta, want_Q, sens);
   if (ret.status == Status::degenerate) {
@@ -79,7 +80,7 @@ FrozenReturn<T, 0> frozen_return(const Y& y, const Inelastic& inel, const Vec3<T
       if constexpr (!std::is_same_v<Sens, NoSensitivity>) sens->stress_by_internal.setZero();
     }
   }
-  return {ret.stress, ret.Q, {}, ret.work, ret.active, ret.status};
+  return ret;
 }
 
 /// Backward Euler on the internal variables: q_{n+1} solves R(q) = q - q_n - evolve(q, d eps_p(q)) = 0,
@@ -192,7 +193,7 @@ struct ImplicitReturn {
 
     const T K = el.bulk(), G = el.shear();
     const Mat3<T> De = detail::principal_stiffness(K, G);
-    const detail::FrozenReturn<T, N> ret = [&] { // constructed in place, not assigned over a default
+    const auto ret = [&] { // constructed in place, not assigned over a default (a FrozenReturn for N > 0)
       if constexpr (N == 0) return detail::frozen_return(y, inel, pr.values, De, eta, tangent != nullptr);
       else return detail::hardening_return(inel.yield(), inel, s.internal, pr, De, eta, tangent != nullptr, max_internal_iterations);
     }();
