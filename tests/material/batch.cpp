@@ -240,7 +240,8 @@ TEMPLATE_TEST_CASE("update_batch main-plane, edge and cap lanes equal the scalar
       int taken = 0, one_plane = 0, second = 0, taken_second = 0, wrong = 0, taken_other = 0, wrong_kind = 0;
       for (std::size_t i0 = 0; i0 + W <= states.size(); i0 += W) {
         V trial[6], pe[6], eq, sig[6], pe_new[6], eq_new, diss;
-        typename V::mask_type candidates(true), seconds(true);
+        typename V::mask_type candidates(true);
+        detail::LaneSets<typename V::mask_type> sets;
         bool main_violated[W];
         Sym6<T> trials[W];
         for (int l = 0; l < W; ++l) {
@@ -255,7 +256,7 @@ TEMPLATE_TEST_CASE("update_batch main-plane, edge and cap lanes equal the scalar
           candidates[l] = t.allFinite() && s.plastic_strain.allFinite() && std::isfinite(s.equivalent_plastic_strain);
           main_violated[l] = candidates[l] && shear.principal_value(principal_values(t)) > T(0);
         }
-        const auto take = detail::plane_lanes(c, candidates, trial, V(eta), pe, eq, sig, pe_new, eq_new, diss, &seconds);
+        const auto take = detail::plane_lanes(c, candidates, trial, V(eta), pe, eq, sig, pe_new, eq_new, diss, &sets);
         for (int l = 0; l < W; ++l) {
           if (!candidates[l]) continue;
           const auto r = mat.update(states[i0 + l], incs[i0 + l], dt);
@@ -265,16 +266,17 @@ TEMPLATE_TEST_CASE("update_batch main-plane, edge and cap lanes equal the scalar
             const auto ret = detail::return_to_mohr_coulomb(y, inel, principal(trials[l]).values, De, eta, false);
             active = ret.work.newton_iterations == 0 ? ret.active : 0u;
           }
-          const bool main_plane = active == 1u && r.work.active_sets == 1 && r.work.newton_iterations == 0;
-          // the second set tried: an edge after the main plane, or the sigma_1 cap
-          const bool on_second = (active == 3u || active == 5u || active == 8u) && r.work.active_sets == 2 && r.work.newton_iterations == 0;
+          const bool main_plane = active == 1u && r.work.newton_iterations == 0;
+          // the walk's second set: an edge after the main plane, or the sigma_1 cap
+          const bool on_second = (active == 3u || active == 5u || active == 8u) && r.work.newton_iterations == 0;
           one_plane += main_plane;
           second += on_second;
           if (!take[l]) continue;
           ++taken;
           taken_second += on_second;
           taken_other += !main_plane && !on_second;
-          wrong_kind += bool(seconds[l]) != on_second; // update_batch's UpdateWork follows from it
+          // update_batch's UpdateWork: the sets the scalar return tries, the guess among them
+          wrong_kind += bool(sets.second[l]) != on_second || sets.tried(l) != r.work.active_sets;
           bool same = same_bits(eq_new[l], r.state.equivalent_plastic_strain) && same_bits(diss[l], r.dissipation);
           for (int k = 0; k < 6; ++k)
             same = same && same_bits(sig[k][l], r.state.stress[k]) && same_bits(pe_new[k][l], r.state.plastic_strain[k]);

@@ -385,13 +385,14 @@ void update_batch(const Material<Elastic, Inelastic, Integrator>& mat, std::size
           if (!rate_elastic && stdx::any_of(elastic)) elastic = elastic && detail::batch_elastic(planes, trial, stress_magnitude);
         }
         // lanes returned to the main plane or an edge: their stress replaces the trial, their plastic strain the input's
-        Mask plane = Mask(false), edge = Mask(false);
+        Mask plane = Mask(false);
+        detail::LaneSets<Mask> sets;
         V plane_diss(T(0));
         if constexpr (plane_lanes) {
           const Mask candidates = finite && !elastic;
           if (plane_usable && stdx::any_of(candidates)) {
             V sig[6], pe_new[6], eq_new, diss;
-            plane = detail::plane_lanes(plane_consts, candidates, trial, eta, pe, eq, sig, pe_new, eq_new, diss, &edge);
+            plane = detail::plane_lanes(plane_consts, candidates, trial, eta, pe, eq, sig, pe_new, eq_new, diss, &sets);
             if (stdx::any_of(plane)) {
               stdx::where(plane, plane_diss) = diss;
               for (int k = 0; k < 6; ++k) {
@@ -422,8 +423,8 @@ void update_batch(const Material<Elastic, Inelastic, Integrator>& mat, std::size
         if (stdx::any_of(plane))
           for (int l = 0; l < W; ++l)
             if (plane[l]) {
-              // one active set (the main plane) or two (it, then an edge) tried, no Newton step
-              if (work_out) work_out[i + std::size_t(l)] = UpdateWork{edge[l] ? 2 : 1, 0, 0};
+              // the sets the scalar return tries (the guess, the main plane, an edge or the cap), no Newton step
+              if (work_out) work_out[i + std::size_t(l)] = UpdateWork{sets.tried(l), 0, 0};
               if (plastic_out) plastic_out[i + std::size_t(l)] = true;
             }
         if (tangent_out)

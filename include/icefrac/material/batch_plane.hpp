@@ -147,17 +147,24 @@ template <class V>
   return phi;
 }
 
+/// How many active sets the scalar return tries at each lane: the guessed region (region_guess)
+/// first where it is not the main plane, then, where the guess was not the set returned to, the
+/// walk: the main plane, and an edge or the cap after it (`second`).
+template <class Mask> struct LaneSets {
+  Mask second{false}, guess_first{false}, guess_hit{false};
+  int tried(int l) const noexcept { return guess_hit[l] ? 1 : int(guess_first[l]) + (second[l] ? 2 : 1); }
+};
+
 /// The lanes of `take` that return to the main plane, to one of its edges or, after it, to the
 /// sigma_1 cap, with their new stress, plastic strain, equivalent plastic strain and dissipation;
-/// eta = 1/(gamma dt) per lane. `second`, if given, receives the lanes whose return is the second
-/// set tried (an edge or the cap), not the first.
+/// eta = 1/(gamma dt) per lane. `sets`, if given, receives what the scalar return tries there.
 template <class V, int n>
 typename V::mask_type plane_lanes(const PlaneLanes<V, n>& c, typename V::mask_type take, const V (&trial)[6], const V& eta,
                                   const V (&pe)[6], const V& eq, V (&stress)[6], V (&pe_out)[6], V& eq_out, V& diss,
-                                  typename V::mask_type* second = nullptr) noexcept {
+                                  LaneSets<typename V::mask_type>* sets = nullptr) noexcept {
   using T = typename V::value_type;
   using Mask = typename V::mask_type;
-  if (second) *second = Mask(false);
+  if (sets) *sets = {};
   { // the cone bound's J2 neither underflows nor overflows: then it is accurate to a few eps
     const V j2 = j2_of<V, T>(trial);
     take = take && j2 >= V(std::numeric_limits<T>::min() / std::numeric_limits<T>::epsilon()) &&
@@ -198,6 +205,7 @@ typename V::mask_type plane_lanes(const PlaneLanes<V, n>& c, typename V::mask_ty
   // extension edge, inside it the plane violated most (an edge where that is plane 1 or 2); the
   // cap's return first where the trial violates the cap and the return too
   Mask two = take && !main_plane && !(above && below);
+  Mask on_edge[2] = {Mask(false), Mask(false)}, on_cap(false);
   if (stdx::any_of(two)) {
     V worst = limit, worst_at(T(-1));
     for (int i = 1; i < n; ++i) {
@@ -211,6 +219,7 @@ typename V::mask_type plane_lanes(const PlaneLanes<V, n>& c, typename V::mask_ty
     const V f_other[2] = {(a * p[1] + b * p[2]) - k, (a * p[0] + b * p[1]) - k};
     Mask accepted(false);
     for (int e = 0; e < 2; ++e) {
+      on_edge[e] = Mask(false);
       const EdgeSolve<T>& es = c.edge[e];
       Mask go = two && to[e];
       if (!es.usable || stdx::none_of(go)) continue;
@@ -235,6 +244,7 @@ typename V::mask_type plane_lanes(const PlaneLanes<V, n>& c, typename V::mask_ty
         for (int i = 0; i < 3; ++i) go = go && !((se[i] - cut) > limit_e);
       for (int i = 0; i < 3; ++i) stdx::where(go, sig[i]) = se[i];
       accepted = accepted || go;
+      on_edge[e] = go;
     }
     two = accepted;
   }
@@ -254,6 +264,7 @@ typename V::mask_type plane_lanes(const PlaneLanes<V, n>& c, typename V::mask_ty
            !(((a * sc[0] + b * sc[1]) - k) > limit_c) && !((sc[1] - cut) > limit_c) && !((sc[2] - cut) > limit_c);
       for (int i = 0; i < 3; ++i) stdx::where(go, sig[i]) = sc[i];
       two = two || go;
+      on_cap = go;
     }
   }
   take = main_plane || two;
@@ -279,7 +290,25 @@ typename V::mask_type plane_lanes(const PlaneLanes<V, n>& c, typename V::mask_ty
   // Material's output check: the sum of the new state, in its order
   const V sum = ((eigen_sum6<T>(stress) + eigen_sum6<T>(pe_out)) + eq_out) + diss;
   take = take && sum - sum == V(T(0));
-  if (second) *second = take && two;
+  if (sets) { // region_guess's answer at these lanes: the main plane, an edge, the sigma_1 cap alone
+    const V lam_g = f0 / (V(c.A00) + eta);
+    V sg[3];
+    for (int i = 0; i < 3; ++i) sg[i] = p[i] - lam_g * V(c.Dg0[i]);
+    const Mask g_above = sg[0] < sg[1], g_below = sg[1] < sg[2];
+    Mask g_cap(false), g_cap_alone(false);
+    if constexpr (n > 3) {
+      g_cap = (sg[0] - cut) > eta * lam_g;
+      const V lam_c = (p[0] - cut) / (V(c.cap_A) + eta);
+      V sc[3];
+      for (int i = 0; i < 3; ++i) sc[i] = p[i] - lam_c * V(c.cap_Dg[i]);
+      g_cap_alone = !(sc[0] < sc[1]) && !(((a * sc[0] + b * sc[2]) - k) > eta * lam_c);
+    }
+    const Mask g_main = !g_cap && !g_above && !g_below;
+    sets->second = take && two;
+    sets->guess_first = take && !g_main;
+    sets->guess_hit = take && ((main_plane && g_main) || (on_edge[0] && !g_cap && g_above) ||
+                               (on_edge[1] && !g_cap && !g_above && g_below) || (on_cap && g_cap && g_cap_alone));
+  }
   return take;
 }
 

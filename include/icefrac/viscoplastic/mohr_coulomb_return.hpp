@@ -5,11 +5,14 @@
 // plane_return.hpp. The boundary between the region of a set of planes and that of a larger
 // set is where the set's return reaches the larger set's edge, so the tests are the set's own
 // return: its order against the sextant edges (sigma_1 >= sigma_2 >= sigma_3), the planes outside
-// the set it violates, its multipliers' signs. Starting from the violated main plane (or the
+// the set it violates, its multipliers' signs. region_guess applies them to the closed-form
+// one-plane returns (the main plane's, the cap's) and names the region, whose set is solved
+// first. Where that set fails the walk runs: starting from the violated main plane (or the
 // sigma_1 cap), each failed test names the plane to add or drop; at most five closed-form solves,
 // then the enumeration takes over (ties at rounding level, flow beyond the apex, a region the
-// tests miss). A set is solved and tested by the enumeration's own try_plane_set, so the return
-// equals the enumeration's bit for bit whenever both find the same set.
+// tests miss). A set is solved and tested by the enumeration's own try_active_set, with its
+// planes fixed at compile time for the common regions, so the return equals the enumeration's
+// bit for bit whenever both find the same set.
 #include "icefrac/core/status.hpp"
 #include "icefrac/core/tensor.hpp"
 #include "icefrac/viscoplastic/active_sets.hpp"
@@ -39,13 +42,15 @@ template <class T> inline constexpr bool has_mohr_coulomb_regions<WithTensionCut
 /// The Mohr-Coulomb planes (and the cap) at a trial point, from the main plane's two entries:
 /// plane 0 is a sigma_1 + b sigma_3, plane 1 a sigma_2 + b sigma_3, plane 2 a sigma_1 + b sigma_2,
 /// plane 3 + i sigma_i. PlaneSet's values bit for bit: the products with a normal's zero entries
-/// add exact zeros, so they are left out; the normals and D g are formed where a set reads them
-/// (most returns read one plane's), not stored; each inlined, so that a set's planes fold.
+/// add exact zeros, so they are left out; the normals and D g are formed where a set reads them,
+/// not stored, but for the main plane's D g, which every return reads; each inlined, so that a
+/// set's planes fold.
 template <class T, int n> struct MohrCoulombPlanes {
   static constexpr int count = n;
   T a = 0, b = 0, ga = 0, gb = 0; // the main plane's normal and flow entries
   T k = 0, cut = 0;               // its offset and the cap's [Pa]
   const Mat3<T>* D = nullptr;     // the principal stiffness
+  Vec3<T> Dg0;                    // D times the main plane's flow
   std::array<T, n> f;             // f at the trial [Pa]
   T tol_f, tol_l;                 // tolerances on f [Pa] and on the multipliers
   [[gnu::always_inline]] T dot(int i, const Vec3<T>& v) const noexcept { ///< normal i . v
@@ -66,7 +71,7 @@ template <class T, int n> struct MohrCoulombPlanes {
   }
   [[gnu::always_inline]] Vec3<T> D_flow(int i) const noexcept { ///< D times flow i
     switch (i) {
-    case 0: return D->col(0) * ga + D->col(2) * gb;
+    case 0: return Dg0;
     case 1: return D->col(1) * ga + D->col(2) * gb;
     case 2: return D->col(0) * ga + D->col(1) * gb;
     default: return D->col(i - 3);
@@ -92,6 +97,7 @@ MohrCoulombPlanes<T, Y::plane_count> mohr_coulomb_planes(const Y& y, const Vec3<
   s.gb = p0.flow[2];
   s.k = p0.offset;
   s.D = &De;
+  s.Dg0 = De.col(0) * s.ga + De.col(2) * s.gb;
   for (int i = 0; i < 3; ++i) s.f[i] = s.dot(i, trial) - s.k;
   T scale = std::max(trial.cwiseAbs().maxCoeff(), std::abs(s.k));
   if constexpr (n > 3) {
@@ -158,6 +164,33 @@ template <class Y> constexpr unsigned next_region(unsigned mask, const PlaneSetT
   return next;
 }
 
+/// The region of the trial, by sign tests (Clausen, Damkilde and Andersen): where one plane's
+/// return lands against the sextant edges and the other planes. With Phi = F, backward Euler on
+/// one plane is lambda = f / (a.Dg + eta) in closed form (phi = eta lambda), so the tests are on
+/// that return: above the sextant's upper edge the triaxial-compression edge (3), below its lower
+/// edge the triaxial-extension edge (5), beyond the cap the cap's own return decides: the sigma_1
+/// cap alone (8), with the sigma_2 cap where it leaves the sextant (24), with the main plane (9)
+/// and its edges (11, 13) where it violates the main plane. A guess: the set it names is solved
+/// and tested as any other, and the walk below runs where it fails (another Phi, rounding ties).
+template <class T, int n> [[gnu::always_inline]] inline unsigned region_guess(const MohrCoulombPlanes<T, n>& s, const Vec3<T>& trial, T eta) noexcept {
+  bool below = false;
+  if (s.f[0] > s.tol_f) {
+    const Vec3<T>& Dg = s.Dg0;
+    const T lam = s.f[0] / (s.dot(0, Dg) + eta);
+    const Vec3<T> sig = trial - lam * Dg;
+    below = sig[1] < sig[2];
+    if (n == 3 || !(sig[0] - s.cut > eta * lam)) return sig[0] < sig[1] ? 3u : (below ? 5u : 1u);
+  }
+  if constexpr (n > 3) {
+    const T lam = s.f[3] / ((*s.D)(0, 0) + eta);
+    const Vec3<T> sig = trial - lam * s.D->col(0);
+    const bool main_violated = s.dot(0, sig) - s.k > eta * lam;
+    if (sig[0] < sig[1]) return main_violated ? 11u : 24u;
+    return main_violated ? (below ? 13u : 9u) : 8u;
+  }
+  return 0u;
+}
+
 /// Return to the sharp Mohr-Coulomb pyramid (and cap) by regions; the enumeration as fallback.
 template <class Y, class Inelastic, class T, class Sens = NoSensitivity>
 PrincipalReturn<T> return_to_mohr_coulomb(const Y& y, const Inelastic& inel, const Vec3<T>& trial, const Mat3<T>& De, T eta,
@@ -170,11 +203,16 @@ PrincipalReturn<T> return_to_mohr_coulomb(const Y& y, const Inelastic& inel, con
   // the first region: the main plane where it is violated, else the sigma_1 cap
   const bool cap_violated = n > 3 && s.f[3 % n] > s.tol_f;
   unsigned mask = s.f[0] > s.tol_f ? 1u : (cap_violated ? 8u : 0u);
+  auto try_set = [&](unsigned m) {
+    if constexpr (n > 3) return try_region<1u, 3u, 5u, 8u, 9u, 11u, 13u, 24u>(s, m, inel, eta, trial, want_Q, out, sens);
+    else return try_region<1u, 3u, 5u>(s, m, inel, eta, trial, want_Q, out, sens);
+  };
+  // the guessed region first (mostly the one the walk ends on); the walk from the start otherwise
+  const unsigned guess = region_guess(s, trial, eta);
+  if (guess != mask && guess != 0u && try_set(guess).accepted) return out;
   PlaneSetTest main_plane;
   for (int region = 0; region < 5 && mask; ++region) {
-    PlaneSetTest t;
-    if constexpr (n > 3) t = try_region<1u, 3u, 5u, 8u, 9u, 11u, 13u, 24u>(s, mask, inel, eta, trial, want_Q, out, sens);
-    else t = try_region<1u, 3u, 5u>(s, mask, inel, eta, trial, want_Q, out, sens);
+    PlaneSetTest t = try_set(mask);
     if (t.accepted) return out;
     if (mask == 1u && cap_violated && (t.outside & 8u)) { // beyond the cap: the cap's own return next
       main_plane = t;

@@ -2,7 +2,7 @@
 // The return to a surface of planes (no smooth part) in principal space: per active set one
 // k x k solve plus the scalar overstress equation (closed form for Phi = F), the closed-form
 // plane/edge/apex return of Clausen, Damkilde and Andersen (2006), solved and tested by
-// try_plane_set (which mohr_coulomb_return.hpp shares); the active set is the first
+// try_active_set (which mohr_coulomb_return.hpp shares); the active set is the first
 // KKT-consistent one in a fixed enumeration (the brute-force oracle of docs/derivations.md,
 // "Active sets", ordered so the common cases come first), the hydrostatic apex where none is.
 #include "icefrac/concepts/material.hpp"
