@@ -130,7 +130,11 @@ template <unsigned... common, class Planes, class Inelastic, class T, class Sens
 PlaneSetTest try_region(const Planes& s, unsigned mask, const Inelastic& inel, T eta, const Vec3<T>& trial, bool want_Q,
                         PrincipalReturn<T>& out, Sens* sens) noexcept {
   PlaneSetTest t;
-  const bool fixed = ((mask == common && (t = try_active_set<set_size(common)>(s, Members<common>{}, common, inel, eta, trial, want_Q, out, sens), true)) || ...);
+  // the first of `common` equal to mask, solved by its own instance
+  const bool fixed = ((mask == common && (t = try_active_set<set_size(common)>(s, Members<common>{}, common, inel, eta, trial,
+                                                                                want_Q, out, sens),
+                                          true)) ||
+                      ...);
   if (!fixed) t = try_plane_set(s, inel, eta, trial, mask, want_Q, out, sens);
   return t;
 }
@@ -172,7 +176,8 @@ template <class Y> constexpr unsigned next_region(unsigned mask, const PlaneSetT
 /// cap alone (8), with the sigma_2 cap where it leaves the sextant (24), with the main plane (9)
 /// and its edges (11, 13) where it violates the main plane. A guess: the set it names is solved
 /// and tested as any other, and the walk below runs where it fails (another Phi, rounding ties).
-template <class T, int n> [[gnu::always_inline]] inline unsigned region_guess(const MohrCoulombPlanes<T, n>& s, const Vec3<T>& trial, T eta) noexcept {
+template <class T, int n>
+[[gnu::always_inline]] inline unsigned region_guess(const MohrCoulombPlanes<T, n>& s, const Vec3<T>& trial, T eta) noexcept {
   bool below = false;
   if (s.f[0] > s.tol_f) {
     const Vec3<T>& Dg = s.Dg0;
