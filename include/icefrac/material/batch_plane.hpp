@@ -4,7 +4,7 @@
 // the main plane's return crosses the tension cap, to the sigma_1 cap alone: ImplicitReturn's
 // sequence for them in SIMD lanes, bit for bit. principal() with directions
 // (core/principal_lanes.hpp); the regions of return_to_mohr_coulomb up to the second set tried
-// (the plane set of mohr_coulomb_plane_set, try_plane_set's one-plane solve and, where it fails,
+// (the planes of mohr_coulomb_planes, try_plane_set's one-plane solve and, where it fails,
 // next_region's edge with small_solve's two-plane pivoting, elimination and back substitution, or
 // the cap's one-plane solve, each with the closed-form overstress of Phi = F and the set's tests);
 // the rebuild from_principal, the plastic strain, the dissipation and Material's output check. A
@@ -48,15 +48,15 @@ template <class T> struct EdgeSolve {
   T x1[2]{};                ///< the solved unit column: lambda = x0 - phi x1
   T w = 0, growth = 1;      ///< sum of x1; the largest entry over the smallest pivot
   T Dg[2][3]{};             ///< D g of plane 0 and of `other`
-  template <int n> EdgeSolve(const PlaneSet<T, n>& s, int other_) noexcept : other(other_) {
+  template <class Planes> EdgeSolve(const Planes& s, int other_) noexcept : other(other_) {
     const int idx[2] = {0, other};
     Eigen::Matrix<T, 4, 4> A;
     Eigen::Matrix<T, 4, 2> B;
     for (int r = 0; r < 2; ++r) {
-      for (int c = 0; c < 2; ++c) A(r, c) = s.a[idx[r]].dot(s.Dg[idx[c]]);
+      for (int c = 0; c < 2; ++c) A(r, c) = s.dot(idx[r], s.D_flow(idx[c]));
       B(r, 0) = T(0);
       B(r, 1) = T(1);
-      for (int i = 0; i < 3; ++i) Dg[r][i] = s.Dg[idx[r]][i];
+      for (int i = 0; i < 3; ++i) Dg[r][i] = s.D_flow(idx[r])[i];
     }
     Eigen::Matrix<T, 4, 4> Aw = A;
     T g = T(1);
@@ -106,22 +106,22 @@ template <class V, int n> struct PlaneLanes {
 private:
   template <class Y>
   PlaneLanes(const Y& y, const IsotropicElastic<T>& el, const Mat3<T>& De) noexcept
-      : PlaneLanes(mohr_coulomb_plane_set(y, Vec3<T>(Vec3<T>::Zero()), De), el, De) {} // the trial-free parts
-  PlaneLanes(const PlaneSet<T, n>& s, const IsotropicElastic<T>& el, const Mat3<T>& De) noexcept
+      : PlaneLanes(mohr_coulomb_planes(y, Vec3<T>(Vec3<T>::Zero()), De), el, De) {} // the trial-free parts
+  PlaneLanes(const MohrCoulombPlanes<T, n>& s, const IsotropicElastic<T>& el, const Mat3<T>& De) noexcept
       : edge{EdgeSolve<T>(s, 1), EdgeSolve<T>(s, 2)} {
-    a = s.a[0][0];
-    b = s.a[0][2];
-    k = s.offset[0];
-    if constexpr (n > 3) cut = s.offset[3];
-    for (int i = 0; i < 3; ++i) Dg0[i] = s.Dg[0][i];
-    A00 = s.a[0].dot(s.Dg[0]); // try_plane_set's A(0, 0)
+    a = s.a;
+    b = s.b;
+    k = s.k;
+    if constexpr (n > 3) cut = s.cut;
+    for (int i = 0; i < 3; ++i) Dg0[i] = s.D_flow(0)[i];
+    A00 = s.dot(0, s.D_flow(0)); // try_plane_set's A(0, 0)
     B01 = T(1) / A00;
     D_max = De.cwiseAbs().maxCoeff();
     usable = std::abs(A00) > T(64) * std::numeric_limits<T>::epsilon() * std::abs(A00) && B01 > T(0);
     if constexpr (n > 3) {
-      cap_A = s.a[3].dot(s.Dg[3]);
+      cap_A = s.dot(3, s.D_flow(3));
       cap_B01 = T(1) / cap_A;
-      for (int i = 0; i < 3; ++i) cap_Dg[i] = s.Dg[3][i];
+      for (int i = 0; i < 3; ++i) cap_Dg[i] = s.D_flow(3)[i];
       cap_usable = std::abs(cap_A) > T(64) * std::numeric_limits<T>::epsilon() * std::abs(cap_A) && cap_B01 > T(0);
     }
     two_G = T(2) * el.shear(); // IsotropicElastic::strain_rate's divisor and volumetric factor
@@ -147,17 +147,24 @@ template <class V>
   return phi;
 }
 
+/// How many active sets the scalar return tries at each lane: the guessed region (region_guess)
+/// first where it is not the main plane, then, where the guess was not the set returned to, the
+/// walk: the main plane, and an edge or the cap after it (`second`).
+template <class Mask> struct LaneSets {
+  Mask second{false}, guess_first{false}, guess_hit{false};
+  int tried(int l) const noexcept { return guess_hit[l] ? 1 : int(guess_first[l]) + (second[l] ? 2 : 1); }
+};
+
 /// The lanes of `take` that return to the main plane, to one of its edges or, after it, to the
 /// sigma_1 cap, with their new stress, plastic strain, equivalent plastic strain and dissipation;
-/// eta = 1/(gamma dt) per lane. `second`, if given, receives the lanes whose return is the second
-/// set tried (an edge or the cap), not the first.
+/// eta = 1/(gamma dt) per lane. `sets`, if given, receives what the scalar return tries there.
 template <class V, int n>
 typename V::mask_type plane_lanes(const PlaneLanes<V, n>& c, typename V::mask_type take, const V (&trial)[6], const V& eta,
                                   const V (&pe)[6], const V& eq, V (&stress)[6], V (&pe_out)[6], V& eq_out, V& diss,
-                                  typename V::mask_type* second = nullptr) noexcept {
+                                  LaneSets<typename V::mask_type>* sets = nullptr) noexcept {
   using T = typename V::value_type;
   using Mask = typename V::mask_type;
-  if (second) *second = Mask(false);
+  if (sets) *sets = {};
   { // the cone bound's J2 neither underflows nor overflows: then it is accurate to a few eps
     const V j2 = j2_of<V, T>(trial);
     take = take && j2 >= V(std::numeric_limits<T>::min() / std::numeric_limits<T>::epsilon()) &&
@@ -168,7 +175,7 @@ typename V::mask_type plane_lanes(const PlaneLanes<V, n>& c, typename V::mask_ty
   if (stdx::none_of(take)) return take;
   const V(&p)[3] = pr.values;
   const V a(c.a), b(c.b), k(c.k), cut(c.cut);
-  // mohr_coulomb_plane_set: f_0 and the tolerances
+  // mohr_coulomb_planes: f_0 and the tolerances
   const V f0 = (a * p[0] + b * p[2]) - k;
   V scale = stdx::max(stdx::max(stdx::abs(p[0]), stdx::abs(p[1])), stdx::abs(p[2]));
   scale = stdx::max(scale, V(std::abs(c.k)));
@@ -198,6 +205,7 @@ typename V::mask_type plane_lanes(const PlaneLanes<V, n>& c, typename V::mask_ty
   // extension edge, inside it the plane violated most (an edge where that is plane 1 or 2); the
   // cap's return first where the trial violates the cap and the return too
   Mask two = take && !main_plane && !(above && below);
+  Mask on_edge[2] = {Mask(false), Mask(false)}, on_cap(false);
   if (stdx::any_of(two)) {
     V worst = limit, worst_at(T(-1));
     for (int i = 1; i < n; ++i) {
@@ -211,6 +219,7 @@ typename V::mask_type plane_lanes(const PlaneLanes<V, n>& c, typename V::mask_ty
     const V f_other[2] = {(a * p[1] + b * p[2]) - k, (a * p[0] + b * p[1]) - k};
     Mask accepted(false);
     for (int e = 0; e < 2; ++e) {
+      on_edge[e] = Mask(false);
       const EdgeSolve<T>& es = c.edge[e];
       Mask go = two && to[e];
       if (!es.usable || stdx::none_of(go)) continue;
@@ -235,6 +244,7 @@ typename V::mask_type plane_lanes(const PlaneLanes<V, n>& c, typename V::mask_ty
         for (int i = 0; i < 3; ++i) go = go && !((se[i] - cut) > limit_e);
       for (int i = 0; i < 3; ++i) stdx::where(go, sig[i]) = se[i];
       accepted = accepted || go;
+      on_edge[e] = go;
     }
     two = accepted;
   }
@@ -254,6 +264,7 @@ typename V::mask_type plane_lanes(const PlaneLanes<V, n>& c, typename V::mask_ty
            !(((a * sc[0] + b * sc[1]) - k) > limit_c) && !((sc[1] - cut) > limit_c) && !((sc[2] - cut) > limit_c);
       for (int i = 0; i < 3; ++i) stdx::where(go, sig[i]) = sc[i];
       two = two || go;
+      on_cap = go;
     }
   }
   take = main_plane || two;
@@ -279,7 +290,25 @@ typename V::mask_type plane_lanes(const PlaneLanes<V, n>& c, typename V::mask_ty
   // Material's output check: the sum of the new state, in its order
   const V sum = ((eigen_sum6<T>(stress) + eigen_sum6<T>(pe_out)) + eq_out) + diss;
   take = take && sum - sum == V(T(0));
-  if (second) *second = take && two;
+  if (sets) { // region_guess's answer at these lanes: the main plane, an edge, the sigma_1 cap alone
+    const V lam_g = f0 / (V(c.A00) + eta);
+    V sg[3];
+    for (int i = 0; i < 3; ++i) sg[i] = p[i] - lam_g * V(c.Dg0[i]);
+    const Mask g_above = sg[0] < sg[1], g_below = sg[1] < sg[2];
+    Mask g_cap(false), g_cap_alone(false);
+    if constexpr (n > 3) {
+      g_cap = (sg[0] - cut) > eta * lam_g;
+      const V lam_c = (p[0] - cut) / (V(c.cap_A) + eta);
+      V sc[3];
+      for (int i = 0; i < 3; ++i) sc[i] = p[i] - lam_c * V(c.cap_Dg[i]);
+      g_cap_alone = !(sc[0] < sc[1]) && !(((a * sc[0] + b * sc[2]) - k) > eta * lam_c);
+    }
+    const Mask g_main = !g_cap && !g_above && !g_below;
+    sets->second = take && two;
+    sets->guess_first = take && !g_main;
+    sets->guess_hit = take && ((main_plane && g_main) || (on_edge[0] && !g_cap && g_above) ||
+                               (on_edge[1] && !g_cap && !g_above && g_below) || (on_cap && g_cap && g_cap_alone));
+  }
   return take;
 }
 

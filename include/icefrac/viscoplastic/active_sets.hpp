@@ -47,19 +47,26 @@ template <class T, int N, class PartDerivatives> struct StressSensitivity {
 /// No sensitivity asked (a surface without internal variables).
 struct NoSensitivity {};
 
+/// The members of a mask (std::popcount, inline: without -mpopcnt that is a library call).
+constexpr int set_size(unsigned m) noexcept {
+  m = m - ((m >> 1) & 0x55555555u);
+  m = (m & 0x33333333u) + ((m >> 2) & 0x33333333u);
+  return int((((m + (m >> 4)) & 0x0F0F0F0Fu) * 0x01010101u) >> 24);
+}
+
 /// All masks of n bits with 1..max_active_surfaces members, by size, then value.
 template <int n> constexpr auto active_set_order() noexcept {
   constexpr int count = [] {
     int c = 0;
     for (unsigned m = 1; m < (1u << n); ++m)
-      if (std::popcount(m) <= max_active_surfaces) ++c;
+      if (set_size(m) <= max_active_surfaces) ++c;
     return c;
   }();
   std::array<unsigned, count> out{};
   int k = 0;
   for (int size = 1; size <= max_active_surfaces; ++size)
     for (unsigned m = 1; m < (1u << n); ++m)
-      if (std::popcount(m) == size) out[k++] = m;
+      if (set_size(m) == size) out[k++] = m;
   return out;
 }
 
@@ -97,7 +104,8 @@ template <class T> Mat3<T> principal_stiffness(T K, T G) noexcept {
 
 /// The scalar equation Phi(phi) = eta (u - w phi) for the overstress phi of a linear active set
 /// (Lambda = u - w phi is the multiplier sum); closed form for Phi = F, else safeguarded Newton.
-template <class T, class Inelastic> T solve_overstress(const Inelastic& inel, T eta, T u, T w, T tol, int& iters) noexcept {
+/// Inlined: every active set's solve ends in it, and for Phi = F it is a few operations.
+template <class T, class Inelastic> [[gnu::always_inline]] inline T solve_overstress(const Inelastic& inel, T eta, T u, T w, T tol, int& iters) noexcept {
   if (eta == T(0)) return T(0);
   T phi = eta * u / (T(1) + eta * w); // exact for Phi = F
   const T hi = u / w;
