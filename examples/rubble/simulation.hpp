@@ -125,6 +125,7 @@ public:
     check::finite("drift_speed", opt_.drift_speed);
     check::positive("erosion", opt_.erosion, "(0, inf) of the block size");
     check::non_negative("crush_cycle", opt_.crush_cycle, "[0, inf) m");
+    check::closed("crush_residual", opt_.crush_residual, T(0), T(1), "[0, 1] of the peak");
     if (opt_.crush_cycle > T(0)) cycle_ = CrushingCycle<T>::make(mat_.compressive, opt_.crush_cycle, T(0.7), opt_.crush_residual);
     build();
   }

@@ -212,6 +212,22 @@ TEST_CASE("with crushing cycles a held block's wall load is a sawtooth of period
   CHECK(opt.drift_speed * (r.time() - r.dt()) - gap == Approx(double(b)).margin(1e-3));
 }
 
+TEST_CASE("bad crushing options are parameter errors naming them", "[rubble][crushing]") {
+  using T = double;
+  using icefrac::test::require_parameter_error;
+  const T b = T(0.76);
+  const auto scene = [&](T cycle, T residual) {
+    RunOptions<T> opt;
+    opt.crush_cycle = cycle;
+    opt.crush_residual = residual;
+    Rubble<T> r(blocks_field<T>({cube<T>(Vec3<T>::Zero(), b)}, b), material<T>(), opt);
+  };
+  require_parameter_error([&] { scene(T(-0.1), T(0)); }, "crush_cycle");
+  // refused with or without the cycles it shapes
+  require_parameter_error([&] { scene(T(0), T(1.5)); }, "crush_residual");
+  require_parameter_error([&] { scene(T(0.05), std::nan("")); }, "crush_residual");
+}
+
 TEST_CASE("a block crushed through piles its ice up beside the wall, above the sheet it left", "[rubble][crushing][pile-up]") {
   using T = double;
   const T b = T(0.76), R = T(lighthouse_diameter / 2), gap = T(0.05);
