@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <utility>
 #include <map>
 #include <sstream>
 #include <random>
@@ -22,6 +23,17 @@ using namespace icefrac;
 using icefrac::test::eps;
 
 namespace {
+/// The return by regions and the enumeration of active sets at one trial; the same status, and
+/// both elastic or both plastic.
+template <class T, class Y, class N>
+auto both_returns(const Y& y, const N& inel, const Vec3<T>& p, const Mat3<T>& De, T eta) {
+  auto regions = detail::return_to_mohr_coulomb(y, inel, p, De, eta, true);
+  auto all = detail::return_to_planes(y, inel, p, De, eta, true);
+  REQUIRE(regions.status == all.status);
+  if (all.active == 0u) CHECK(regions.active == 0u);
+  return std::pair{regions, all};
+}
+
 struct Tally {
   int plastic = 0, identical = 0, fallback = 0;
 };
@@ -36,13 +48,8 @@ template <class T, class Y, class N> void compare(const Y& y, const N& inel, T e
     Vec3<T> p;
     for (int k = 0; k < 3; ++k) p[k] = T(m + deviator(rng));
     std::sort(p.data(), p.data() + 3, std::greater<T>());
-    const auto regions = detail::return_to_mohr_coulomb(y, inel, p, De, eta, true);
-    const auto all = detail::return_to_planes(y, inel, p, De, eta, true);
-    REQUIRE(regions.status == all.status);
-    if (all.active == 0u) {
-      CHECK(regions.active == 0u);
-      continue;
-    }
+    const auto [regions, all] = both_returns(y, inel, p, De, eta);
+    if (all.active == 0u) continue;
     ++tally.plastic;
     if (regions.work.active_sets > 5) ++tally.fallback; // the guess and five regions, or the enumeration
     const T size = p.cwiseAbs().maxCoeff() + T(1e6);
@@ -142,13 +149,8 @@ TEMPLATE_TEST_CASE("the guessed regions and the walk equal the enumeration at ed
     const Perzyna inel(y, T(1e-7));
     for (int i = 0; i < 1500; ++i) {
       const Vec3<T> p = near_corner<T>(rng, apex, cut);
-      const auto regions = detail::return_to_mohr_coulomb(y, inel, p, De, eta, true);
-      const auto all = detail::return_to_planes(y, inel, p, De, eta, true);
-      REQUIRE(regions.status == all.status);
-      if (all.active == 0u) {
-        CHECK(regions.active == 0u);
-        continue;
-      }
+      const auto [regions, all] = both_returns(y, inel, p, De, eta);
+      if (all.active == 0u) continue;
       ++plastic;
       ++tally[regions.active];
       const T size = p.cwiseAbs().maxCoeff() + T(1e6);
