@@ -204,26 +204,16 @@ public:
   /// shared among the team. finish must write only to particle q and read no other particle.
   /// No barrier at the end: the region's end, or a team_barrier() before reading other particles.
   template <class Law, class Finish> void compute_and_finish_in_team(Particles<T>& p, T dt, Law&& law, Finish&& finish) {
-    team_for(std::ptrdiff_t(parts_), [&](std::ptrdiff_t t) {
-      sum_part(p, std::size_t(t), [dt, local = law](const ParticleView<T>& v, const Arrays& a, const std::uint32_t* ks, std::size_t n,
-                                                    Share* out) ICEFRAC_SCENE_MUTABLE_INLINE {
-        scalar_shares(v, a, dt, local, ks, n, out);
-      });
-      finish_inner(std::size_t(t), finish);
-    });
-    finish_boundary(finish);
+    sum_and_finish(p, [dt, local = law](const ParticleView<T>& v, const Arrays& a, const std::uint32_t* ks, std::size_t n,
+                                        Share* out) ICEFRAC_SCENE_MUTABLE_INLINE { scalar_shares(v, a, dt, local, ks, n, out); },
+                   finish);
   }
 
   /// compute_and_finish_in_team with compute_lanes_in_team's law over W bonds at once.
   template <int W, class LaneLaw, class Finish> void compute_lanes_and_finish_in_team(Particles<T>& p, T dt, LaneLaw&& law, Finish&& finish) {
-    team_for(std::ptrdiff_t(parts_), [&](std::ptrdiff_t t) {
-      sum_part(p, std::size_t(t), [dt, local = law](const ParticleView<T>& v, const Arrays& a, const std::uint32_t* ks, std::size_t n,
-                                                    Share* out) ICEFRAC_SCENE_MUTABLE_INLINE {
-        lane_shares<W>(v, a, dt, local, ks, n, out);
-      });
-      finish_inner(std::size_t(t), finish);
-    });
-    finish_boundary(finish);
+    sum_and_finish(p, [dt, local = law](const ParticleView<T>& v, const Arrays& a, const std::uint32_t* ks, std::size_t n,
+                                        Share* out) ICEFRAC_SCENE_MUTABLE_INLINE { lane_shares<W>(v, a, dt, local, ks, n, out); },
+                   finish);
   }
 
   /// body(q) for every particle q, inside the region of compute_*_in_team after it: each part's
@@ -263,6 +253,15 @@ private:
     std::uint32_t k, record;
   };
 
+  // each part's bond sums by shares (sum_part's law), then its particles that no other part
+  // reads, then those the others read, after the barrier
+  template <class Shares, class Finish> void sum_and_finish(Particles<T>& p, const Shares& shares, Finish& finish) {
+    team_for(std::ptrdiff_t(parts_), [&](std::ptrdiff_t t) {
+      sum_part(p, std::size_t(t), shares);
+      finish_inner(std::size_t(t), finish);
+    });
+    finish_boundary(finish);
+  }
   // part t's particles without records: no other part reads them
   template <class Finish> [[gnu::always_inline]] void finish_inner(std::size_t t, Finish& finish) const {
     for (int q = cut_[t]; q < cut_[t + 1]; ++q)
