@@ -55,7 +55,7 @@ struct Result {
 
 /// The state of one interaction: a cohesive CPM bond (made on the first step) or a frictional
 /// contact (CPM non-cohesive, made when two spheres touch later and ended when they separate).
-/// Only what the next step reads (104 bytes): every step streams it in and out.
+/// Only what the next step reads (104 bytes).
 struct Link {
   CpmState<T> cpm{};
   T area = 0;            // cross-section A [m^2] (CpmBondGeometry::cross_section)
@@ -69,6 +69,35 @@ struct Link {
     area = geo.cross_section;
     ref_length = geo.ref_length;
     inv_length = 1 / distance;
+  }
+};
+
+/// A cohesive bond: a Link's values but `touching`, kept by SortedBonds column by column
+/// (scene::ColumnState), so the lanes load and store each of them for W bonds at once.
+struct Bond {
+  CpmState<T> cpm{};
+  T area = 0, ref_length = 0, inv_length = 0;
+  V3 eps_t = V3::Zero();
+
+  enum Column : int { kappa, omega, eps_n_pl, eps_t_pl, area_c = eps_t_pl + 3, ref_length_c, inv_length_c, eps_t_c, end = eps_t_c + 3 };
+  static constexpr int columns = end;
+  T column(int c) const noexcept { return at(*this, c); }
+  void set_column(int c, T v) noexcept { at(*this, c) = v; }
+
+  static Bond of(const Link& l) noexcept { return {l.cpm, l.area, l.ref_length, l.inv_length, l.eps_t}; }
+
+private:
+  template <class Self> static auto at(Self& b, int c) noexcept -> std::conditional_t<std::is_const_v<Self>, const T&, T&> {
+    switch (c) {
+    case kappa: return b.cpm.kappa;
+    case omega: return b.cpm.omega;
+    case eps_n_pl: return b.cpm.eps_n_pl;
+    case eps_t_pl: case eps_t_pl + 1: case eps_t_pl + 2: return b.cpm.eps_t_pl[c - eps_t_pl];
+    case area_c: return b.area;
+    case ref_length_c: return b.ref_length;
+    case inv_length_c: return b.inv_length;
+    default: return b.eps_t[c - eps_t_c];
+    }
   }
 };
 
@@ -191,7 +220,7 @@ private:
       Link l;
       const T d = (p_.position[std::size_t(pr.j)] - p_.position[std::size_t(pr.i)]).norm();
       l.set_geometry(p_.radius[std::size_t(pr.i)], p_.radius[std::size_t(pr.j)], d);
-      bonds_.add(pr, l);
+      bonds_.add(pr, Bond::of(l));
       known_.insert(scene::PairKey::of(pr));
     }
     res_.bonds = bonds_.size();
@@ -273,25 +302,31 @@ private:
   /// The CPM law on W cohesive bonds at once (SortedBonds' lanes), with update()'s bits lane by
   /// lane: a bond whose status is not ok keeps its state and gives no force; a broken one ends.
   template <int W>
-  [[gnu::always_inline]] static scene::SphereForceLanes<T, W> cpm_lanes(const CpmBond<T>& law, const std::uint32_t (&k)[W],
-                                                                        const LaneMask<T, W>& active,
-                                                                        const scene::SphereContactLanes<T, W>& g, Link* links) {
+  [[gnu::always_inline]] static scene::SphereForceLanes<T, W> cpm_lanes(const CpmBond<T>& law, const LaneMask<T, W>& active,
+                                                                        const scene::SphereContactLanes<T, W>& g,
+                                                                        const scene::ColumnLanes<T, Bond, W>& b) {
     using L = Lanes<T, W>;
     using L3 = LaneVec3<T, W>;
-    const auto field = [&](auto member) { return L([&](auto l) { return links[k[l]].*member; }); };
-    const auto s = CpmStateLanes<T, W>::gather([&](int l) -> const CpmState<T>& { return links[k[l]].cpm; });
-    const L inv_length = field(&Link::inv_length);
-    const L eps_n = (g.distance - field(&Link::ref_length)) * inv_length;
-    const L3 eps_t = g.rotate(L3::gather([&](int l) -> const V3& { return links[k[l]].eps_t; })) + g.shear_increment * inv_length;
+    const CpmStateLanes<T, W> s{b.load(Bond::kappa), b.load(Bond::omega), b.load(Bond::eps_n_pl), b.load3(Bond::eps_t_pl)};
+    const L inv_length = b.load(Bond::inv_length_c);
+    const L eps_n = (g.distance - b.load(Bond::ref_length_c)) * inv_length;
+    const L3 eps_t = g.rotate(b.load3(Bond::eps_t_c)) + g.shear_increment * inv_length;
     const CpmResultLanes<T, W> r = update_lanes(law, s, eps_n, eps_t);
     const auto carries = r.ok && !r.broken;
-    for (int l = 0; l < W; ++l)
-      if (active[l] && carries[l]) {
-        links[k[l]].cpm = r.state.lane(l);
-        links[k[l]].eps_t = eps_t.lane(l);
+    const auto keeps = active && carries; // the lanes whose state is written
+    const auto put = [&](auto&& store) __attribute__((always_inline)) {
+      store(Bond::kappa, r.state.kappa);
+      store(Bond::omega, r.state.omega);
+      store(Bond::eps_n_pl, r.state.eps_n_pl);
+      for (int c = 0; c < 3; ++c) {
+        store(Bond::eps_t_pl + c, c == 0 ? r.state.eps_t_pl.x : c == 1 ? r.state.eps_t_pl.y : r.state.eps_t_pl.z);
+        store(Bond::eps_t_c + c, c == 0 ? eps_t.x : c == 1 ? eps_t.y : eps_t.z);
       }
+    };
+    if (b.dense(keeps)) put([&](int c, const L& v) __attribute__((always_inline)) { b.store_all(c, v); });
+    else put([&](int c, const L& v) __attribute__((always_inline)) { b.store(c, v, keeps); });
     scene::SphereForceLanes<T, W> f;
-    f.force = select(carries, field(&Link::area) * (r.sigma_n * g.normal + r.sigma_t), L3::zero());
+    f.force = select(carries, b.load(Bond::area_c) * (r.sigma_n * g.normal + r.sigma_t), L3::zero());
     f.keep = !r.broken;
     return f;
   }
@@ -320,7 +355,7 @@ private:
     T dmg = 0;
     std::size_t broken = 0;
     const std::size_t cohesive = bonds_.size();
-    const std::vector<Link>& state = bonds_.states();
+    const std::vector<Bond>& state = bonds_.states();
     for (std::size_t k = 0; k < bonds_.size(); ++k) {
       dmg += state[k].cpm.omega;
       broken += state[k].cpm.omega >= 0.99 || !bonds_.alive[k];
@@ -338,9 +373,9 @@ private:
   void snapshot() {
     if (!hooks_.on_snapshot) return;
     std::vector<T> damage(p_.size(), 0), broken(p_.size(), 0), count(p_.size(), 0);
-    const std::vector<Link>& state = bonds_.states();
+    const std::vector<Bond>& state = bonds_.states();
     for (std::size_t k = 0; k < bonds_.size(); ++k) {
-      const Link& l = state[k];
+      const Bond& l = state[k];
       for (int e : {bonds_.pair[k].i, bonds_.pair[k].j}) {
         damage[std::size_t(e)] += l.cpm.omega;
         broken[std::size_t(e)] += l.cpm.omega >= 0.99;
@@ -375,9 +410,9 @@ private:
     }
     std::fill(drifts_.begin(), drifts_.end(), T(0));
     // the bond law holds its own copy of the CPM constants (SortedBonds copies the law per part)
-    const auto bond_lanes = [law = law_](const std::uint32_t(&k)[lanes], const LaneMask<T, lanes>& active,
-                                         const SphereContactLanes<T, lanes>& g, Link* links)
-                                __attribute__((always_inline)) { return cpm_lanes<lanes>(law, k, active, g, links); };
+    const auto bond_lanes = [law = law_](const std::uint32_t(&)[lanes], const LaneMask<T, lanes>& active,
+                                         const SphereContactLanes<T, lanes>& g, const ColumnLanes<T, Bond, lanes>& b)
+                                __attribute__((always_inline)) { return cpm_lanes<lanes>(law, active, g, b); };
     const auto contact_law = [this](std::size_t k, const SphereContact<T>& g, Link& l) { return contact(k, g, l); };
     const bool contacts = contacts_.size() > 0; // the same on every thread
     parallel_region(std::ptrdiff_t(interactions), [&] {
@@ -484,7 +519,7 @@ private:
   CpmBond<T> law_;
   T sense_;             // +1 tension, -1 compression
   scene::Particles<T> p_;
-  scene::SortedBonds<T, Link> bonds_;        // the cohesive bonds, made on the first step
+  scene::SortedBonds<T, Bond> bonds_;        // the cohesive bonds, made on the first step
   scene::Interactions<T, Link> contacts_;    // candidate and touching contacts (non-cohesive)
   std::unordered_set<scene::PairKey, scene::PairKey::Hash> known_; // every pair bonds_ and contacts_ hold
   scene::Plate<T> bottom_{2, T(1), T(0)}, top_{2, T(-1), T(0)};

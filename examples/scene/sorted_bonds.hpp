@@ -21,6 +21,10 @@
 // which must leave the states and forces of inactive lanes alone. The lanes change only how
 // the bonds' forces are computed, not the order they are summed in: a law whose lanes match its
 // scalar form bit for bit gives the scalar pass's bits.
+//
+// A State that says it is made of State::columns values of T (ColumnState) is kept column by
+// column, structure of arrays: the lane law then gets a ColumnLanes in place of State*, and
+// loads and stores a field of W bonds whose k follow each other with one vector access.
 #include "interactions.hpp"
 #include "parallel.hpp"
 #include "particles.hpp"
@@ -29,6 +33,7 @@
 #include <icefrac/core/error.hpp>
 
 #include <algorithm>
+#include <concepts>
 #include <cstdint>
 #include <type_traits>
 #include <vector>
@@ -59,7 +64,109 @@ template <class T> struct ParticleView {
 
 // sphere_normal() and sphere_contact() (interactions.hpp) read a ParticleView as they read Particles.
 
+/// A bond state of State::columns values of T, read and written by index (column c of a state).
+template <class S, class T>
+concept ColumnState = requires(S s, const S cs, int c, T v) {
+  { S::columns } -> std::convertible_to<int>;
+  { cs.column(c) } -> std::convertible_to<T>;
+  s.set_column(c, v);
+};
+
+/// Bonds' states column by column, in chunks of `chunk` bonds: column c of bond k at
+/// base[index(c, k)], so the values of one column for bonds k0 .. k0 + W - 1 (k0 a multiple of
+/// W, W dividing chunk) are side by side, and its columns at fixed distances from the first.
+template <class T, class S> struct ColumnsRef {
+  static constexpr std::size_t chunk = 16; // the widest lanes: 16 floats in AVX-512
+  T* base;
+  static constexpr std::size_t index(int c, std::size_t k) noexcept {
+    return (k - k % chunk) * std::size_t(S::columns) + std::size_t(c) * chunk + k % chunk;
+  }
+  [[gnu::always_inline]] S get(std::size_t k) const noexcept {
+    S s;
+    for (int c = 0; c < S::columns; ++c) s.set_column(c, base[index(c, k)]);
+    return s;
+  }
+  [[gnu::always_inline]] void set(std::size_t k, const S& s) const noexcept {
+    for (int c = 0; c < S::columns; ++c) base[index(c, k)] = s.column(c);
+  }
+};
+
+/// W bonds' states as a lane law sees them (SortedBonds with a ColumnState): lane l is bond k[l];
+/// run says the k[l] are k[0] + l with k[0] a multiple of W, all lanes active, so a column's W
+/// values are one vector load or store.
+template <class T, class S, int W> struct ColumnLanes {
+  using V = Lanes<T, W>;
+  using Ref = ColumnsRef<T, S>;
+  static_assert(Ref::chunk % W == 0, "W must divide the chunk of the columns");
+  T* base;
+  const std::uint32_t* k;
+  bool run;
+  T* first; // run: column 0 of bond k[0]
+
+  ColumnLanes(Ref r, const std::uint32_t* ks, bool is_run) noexcept
+      : base(r.base), k(ks), run(is_run), first(r.base + Ref::index(0, ks[0])) {}
+
+  [[gnu::always_inline]] V load(int c) const noexcept {
+    if (run) return V(first + std::size_t(c) * Ref::chunk, stdx::element_aligned);
+    return V([&](auto l) { return base[Ref::index(c, k[int(l)])]; });
+  }
+  [[gnu::always_inline]] LaneVec3<T, W> load3(int c) const noexcept { return {load(c), load(c + 1), load(c + 2)}; }
+  /// Whether store_all may write every lane: a run in which m holds everywhere.
+  [[gnu::always_inline]] bool dense(const LaneMask<T, W>& m) const noexcept { return run && stdx::all_of(m); }
+  /// Column c of lane l becomes v[l] in every lane (dense).
+  [[gnu::always_inline]] void store_all(int c, const V& v) const noexcept {
+    v.copy_to(first + std::size_t(c) * Ref::chunk, stdx::element_aligned);
+  }
+  /// Column c of lane l becomes v[l] where m[l]; the others keep theirs.
+  [[gnu::always_inline]] void store(int c, const V& v, const LaneMask<T, W>& m) const noexcept {
+    for (int l = 0; l < W; ++l)
+      if (m[l]) base[Ref::index(c, k[l])] = v[l];
+  }
+};
+
+/// std::vector<S>'s part SortedBonds uses, column by column (ColumnsRef's layout): s[k] is a
+/// proxy that reads or writes bond k's columns.
+template <class T, class S> class StateColumns {
+public:
+  using Ref = ColumnsRef<T, S>;
+  class Row {
+  public:
+    Row(StateColumns& s, std::size_t k) noexcept : s_(s), k_(k) {}
+    Row& operator=(const S& v) noexcept { return s_.data().set(k_, v), *this; }
+    Row& operator=(const Row& o) noexcept { return *this = S(o); }
+    Row& operator=(Row&& o) noexcept { return *this = S(o); }
+    operator S() const noexcept { return s_.get(k_); }
+
+  private:
+    StateColumns& s_;
+    std::size_t k_;
+  };
+
+  std::size_t size() const noexcept { return n_; }
+  Row operator[](std::size_t k) noexcept { return {*this, k}; }
+  S get(std::size_t k) const noexcept { return Ref{const_cast<T*>(v_.data())}.get(k); }
+  Ref data() noexcept { return {v_.data()}; }
+  void push_back(const S& s) {
+    resize(n_ + 1);
+    data().set(n_ - 1, s);
+  }
+  void resize(std::size_t n) {
+    const std::size_t chunks = (n + Ref::chunk - 1) / Ref::chunk;
+    v_.resize(chunks * Ref::chunk * std::size_t(S::columns));
+    for (std::size_t k = n_; k < n; ++k) data().set(k, S{});
+    n_ = n;
+  }
+  void clear() noexcept { resize(0); }
+
+private:
+  std::vector<T> v_;
+  std::size_t n_ = 0;
+};
+
 template <class T, class State> class SortedBonds {
+  static constexpr bool columnar = ColumnState<State, T>;
+  using Store = std::conditional_t<columnar, StateColumns<T, State>, std::vector<State>>;
+
 public:
   std::vector<Pair> pair;          // ascending (i, j), i < j
   std::vector<std::uint8_t> alive; // 0 once the law said keep = false
@@ -82,7 +189,13 @@ public:
   /// The bonds' states by k, the cross bonds' brought in from their part's copy (outside a region).
   const std::vector<State>& states() {
     sync();
-    return state_;
+    if constexpr (columnar) {
+      rows_.resize(size());
+      for (std::size_t k = 0; k < size(); ++k) rows_[k] = state_.get(k);
+      return rows_;
+    } else {
+      return state_;
+    }
   }
 
   /// Drops the bonds whose law ended them, keeping the order of the others.
@@ -295,7 +408,7 @@ private:
   // the bonds' arrays, as raw pointers for the reason of ParticleView
   struct Arrays {
     const Pair* pair;
-    State* state;
+    decltype(std::declval<Store&>().data()) state; // State*, or ColumnsRef
     Vec3<T>* normal;
     std::uint8_t* alive;
   };
@@ -309,7 +422,14 @@ private:
     if (previous[0] == T(0) && previous[1] == T(0) && previous[2] == T(0))
       g.normal_rotation.setZero(); // first step: nothing to carry over
     a.normal[k] = g.normal;
-    const SphereForce<T> r = law(k, static_cast<const SphereContact<T>&>(g), a.state[k]);
+    SphereForce<T> r;
+    if constexpr (columnar) {
+      State st = a.state.get(k);
+      r = law(k, static_cast<const SphereContact<T>&>(g), st);
+      a.state.set(k, st);
+    } else {
+      r = law(k, static_cast<const SphereContact<T>&>(g), a.state[k]);
+    }
     if (!r.keep) a.alive[k] = 0;
     return {r.force, g.normal.cross(r.force), g.penetration / 2};
   }
@@ -336,21 +456,39 @@ private:
       if (a.alive[ks[m]]) live[n++] = std::uint32_t(m);
       else out[m] = {Vec3<T>::Zero(), Vec3<T>::Zero(), T(0)};
     }
-    for (std::size_t g0 = 0; g0 < n; g0 += W) {
+    for (std::size_t g0 = 0, len = 0; g0 < n; g0 += len) {
+      // a group of W live bonds, or with a ColumnState: a run (W bonds whose k follow each other
+      // from a multiple of W), or up to W bonds before the next run
+      len = std::min<std::size_t>(W, n - g0);
+      bool run = false;
+      if constexpr (columnar) {
+        const auto key = [&](std::size_t h) { return ks[live[h]]; }; // ascending
+        const auto begins_run = [&](std::size_t h) {
+          return key(h) % W == 0 && h + W <= n && key(h + W - 1) == key(h) + std::uint32_t(W - 1);
+        };
+        run = begins_run(g0);
+        if (!run)
+          for (len = 1; len < W && g0 + len < n && !begins_run(g0 + len);) ++len;
+      }
       std::uint32_t slot[W], k[W];
       int i[W], j[W];
       for (int l = 0; l < W; ++l) { // a short group repeats its last bond in inactive lanes
-        slot[l] = live[std::min(g0 + std::size_t(l), n - 1)];
+        slot[l] = live[g0 + std::min(std::size_t(l), len - 1)];
         k[l] = ks[slot[l]];
         i[l] = a.pair[k[l]].i;
         j[l] = a.pair[k[l]].j;
       }
-      const LaneMask<T, W> active = Lanes<T, W>([](auto l) { return T(int(l)); }) < Lanes<T, W>(T(n - g0));
+      const LaneMask<T, W> active = Lanes<T, W>([](auto l) { return T(int(l)); }) < Lanes<T, W>(T(len));
       const L3 previous = L3::gather([&](int l) -> const Vec3<T>& { return a.normal[k[l]]; });
       const SphereContactLanes<T, W> g = sphere_contact_lanes<W>(p, i, j, previous, dt);
-      const int lanes = int(std::min<std::size_t>(W, n - g0));
+      const int lanes = int(len);
       for (int l = 0; l < lanes; ++l) a.normal[k[l]] = g.normal.lane(l);
-      const SphereForceLanes<T, W> f = law(k, active, static_cast<const SphereContactLanes<T, W>&>(g), a.state);
+      SphereForceLanes<T, W> f;
+      if constexpr (columnar) {
+        f = law(k, active, static_cast<const SphereContactLanes<T, W>&>(g), ColumnLanes<T, State, W>(a.state, k, run));
+      } else {
+        f = law(k, active, static_cast<const SphereContactLanes<T, W>&>(g), a.state);
+      }
       const L3 c = g.normal.cross(f.force);
       const Lanes<T, W> half = g.penetration / Lanes<T, W>(T(2));
       for (int l = 0; l < lanes; ++l) {
@@ -424,9 +562,10 @@ private:
     }
   }
 
-  std::vector<State> state_;
+  Store state_;
   std::vector<Vec3<T>> normal_;           // last step's normal (sphere geometry)
-  std::vector<State> cross_state_;        // the cross bonds' states at their k while shadow_ (the rest unused)
+  Store cross_state_;                     // the cross bonds' states at their k while shadow_ (the rest unused)
+  std::vector<State> rows_;               // states(), column by column's copy
   std::vector<Vec3<T>> cross_normal_;
   bool shadow_ = false;
   std::vector<int> cut_;                  // part t's particles: [cut_[t], cut_[t + 1])

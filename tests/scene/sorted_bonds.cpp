@@ -25,9 +25,19 @@ template <class T> struct Spring {
   Vec3<T> shear = Vec3<T>::Zero();
 };
 
+// Spring's values kept by SortedBonds column by column (ColumnState): rest, then shear
+template <class T> struct ColumnSpring {
+  T rest;
+  Vec3<T> shear = Vec3<T>::Zero();
+  static constexpr int columns = 4;
+  T column(int c) const { return c == 0 ? rest : shear[c - 1]; }
+  void set_column(int c, T v) { (c == 0 ? rest : shear[c - 1]) = v; }
+};
+static_assert(ColumnState<ColumnSpring<double>, double> && !ColumnState<Spring<double>, double>);
+
 // a central spring with a shear part (torques not zero) that ends bond k at step 40 when k % 7 == 3
 template <class T> auto spring(T kn, T ks, const int& step) {
-  return [=, &step](std::size_t k, const SphereContact<T>& g, Spring<T>& s) {
+  return [=, &step](std::size_t k, const SphereContact<T>& g, auto& s) {
     s.shear = g.rotate(s.shear) + g.shear_increment;
     SphereForce<T> f;
     f.force = kn * (g.distance - s.rest) * g.normal + ks * s.shear;
@@ -59,6 +69,30 @@ template <class T, int W> auto spring_lanes(T kn, T ks, const int& step) {
   };
 }
 
+// spring_lanes() on the columns: a run of W bonds in one vector access a column, the others
+// lane by lane
+template <class T, int W> auto spring_column_lanes(T kn, T ks, const int& step) {
+  return [=, &step](const std::uint32_t (&k)[W], const LaneMask<T, W>& active, const SphereContactLanes<T, W>& g,
+                    const ColumnLanes<T, ColumnSpring<T>, W>& s) {
+    using V = Lanes<T, W>;
+    using L3 = LaneVec3<T, W>;
+    const L3 shear = g.rotate(s.load3(1)) + g.shear_increment;
+    const V rest = s.load(0);
+    const bool dense = s.dense(active);
+    for (int c = 1; c < 4; ++c) {
+      const V& v = c == 1 ? shear.x : c == 2 ? shear.y : shear.z;
+      if (dense) s.store_all(c, v);
+      else s.store(c, v, active);
+    }
+    LaneMask<T, W> ends(false);
+    for (int l = 0; l < W; ++l) ends[l] = step == 40 && k[l] % 7 == 3;
+    SphereForceLanes<T, W> f;
+    f.force = select(ends, L3::zero(), (V(kn) * (g.distance - rest)) * g.normal + V(ks) * shear);
+    f.keep = !ends;
+    return f;
+  };
+}
+
 template <class T> struct Run {
   std::vector<Vec3<T>> x, w;
   std::size_t ended = 0;          // bonds the law ended
@@ -73,9 +107,11 @@ template <class T> bool same_bits(const std::vector<Vec3<T>>& a, const std::vect
 // sorted: SortedBonds cut into `parts` parts (a particle weighing particle_cost bonds), its
 // bonds in lanes of W when W > 0, its particles integrated part by part (team_particles), or
 // each as soon as its sums are complete when `finish` (compute_*and_finish_in_team); else
-// Interactions with its incidence sums; `steps` > 60 (bonds end at step 40, go at step 60)
-template <class T, int W = 0>
+// Interactions with its incidence sums; `steps` > 60 (bonds end at step 40, go at step 60);
+// the bonds' states column by column (ColumnSpring) when `Columns`
+template <class T, int W = 0, bool Columns = false>
 Run<T> run(int threads, bool sorted, int parts, int steps = 120, double particle_cost = 0, bool finish = false) {
+  using State = std::conditional_t<Columns, ColumnSpring<T>, Spring<T>>;
   set_threads(threads);
   const auto saved = parallel_threshold;
   parallel_threshold = 8; // the parallel paths on this small scene
@@ -88,17 +124,20 @@ Run<T> run(int threads, bool sorted, int parts, int steps = 120, double particle
     p.angular_velocity[q] = Vec3<T>(T(10 * u(rng)), T(10 * u(rng)), T(10 * u(rng)));
   }
   Interactions<T, Spring<T>> list;
-  SortedBonds<T, Spring<T>> bonds;
+  SortedBonds<T, State> bonds;
   for (const Pair& pr : bond_pairs(spheres, T(1.5))) {
-    const Spring<T> s{(p.position[std::size_t(pr.j)] - p.position[std::size_t(pr.i)]).norm() * T(0.999)};
-    if (sorted) bonds.add(pr, s);
-    else list.add(pr, s);
+    const T rest = (p.position[std::size_t(pr.j)] - p.position[std::size_t(pr.i)]).norm() * T(0.999);
+    if (sorted) bonds.add(pr, State{rest});
+    else list.add(pr, Spring<T>{rest});
   }
   const auto nw = Newton<T>::make(T(0.4));
   const T dt = T(2e-7);
   int step = 0;
   const auto law = spring<T>(T(2e5), T(1e5), step);
-  const auto lane_law = spring_lanes<T, std::max(W, 1)>(T(2e5), T(1e5), step);
+  const auto lane_law = [&] {
+    if constexpr (Columns) return spring_column_lanes<T, std::max(W, 1)>(T(2e5), T(1e5), step);
+    else return spring_lanes<T, std::max(W, 1)>(T(2e5), T(1e5), step);
+  }();
   const std::size_t made = sorted ? bonds.size() : list.size();
   for (step = 0; step < steps; ++step) {
     if (step == 60) { // the ended bonds go
@@ -134,7 +173,7 @@ Run<T> run(int threads, bool sorted, int parts, int steps = 120, double particle
   parallel_threshold = saved;
   std::vector<Vec3<T>> shear;
   if (sorted)
-    for (const Spring<T>& b : bonds.states()) shear.push_back(b.shear);
+    for (const State& b : bonds.states()) shear.push_back(b.shear);
   else
     for (const Spring<T>& b : list.state) shear.push_back(b.shear);
   return {p.position, p.angular_velocity, made - (sorted ? bonds.size() : list.size()), shear};
@@ -216,6 +255,31 @@ TEMPLATE_TEST_CASE("bonds computed in SIMD lanes give the scalar bond pass's bit
   check(sbt::run<T, 2>(1, true, 1, steps), 2, 1, 1);
   check(sbt::run<T, 4>(1, true, 3, steps), 4, 1, 3);
   check(sbt::run<T, 8>(1, true, 2, steps), 8, 1, 2);
+}
+
+TEMPLATE_TEST_CASE("bond states kept column by column give the scalar bond pass's bits", "[scene][determinism][lanes]", float, double) {
+  using T = TestType;
+  namespace sbt = sorted_bonds_test;
+  // as above, with the states in SortedBonds' columns: runs of W bonds loaded and stored as one
+  // vector, the groups around a cross bond or an ended one lane by lane; the states at the end
+  // (after the ended bonds' removal) read back from the columns
+  constexpr int steps = 70;
+  const sbt::Run<T> ref = sbt::run<T>(1, false, 1, steps);
+  REQUIRE(ref.ended > 0);
+  const auto check = [&](const sbt::Run<T>& r, int w, int threads, int parts) {
+    INFO("W = " << w << ", threads " << threads << ", parts " << parts);
+    CHECK(r.ended == ref.ended);
+    CHECK(sbt::same_bits(r.x, ref.x));
+    CHECK(sbt::same_bits(r.w, ref.w));
+    CHECK(sbt::same_bits(r.shear, ref.shear));
+  };
+  constexpr int native = int(stdx::native_simd<T>::size());
+  check(sbt::run<T, 0, true>(2, true, 3, steps), 0, 2, 3); // the scalar pass on the columns
+  check(sbt::run<T, native, true>(2, true, 3, steps), native, 2, 3);
+  check(sbt::run<T, native, true>(2, true, 2, steps, 1.25, true), native, 2, 2);
+  check(sbt::run<T, 2, true>(1, true, 1, steps), 2, 1, 1);
+  check(sbt::run<T, 4, true>(1, true, 3, steps), 4, 1, 3);
+  check(sbt::run<T, 8, true>(1, true, 2, steps), 8, 1, 2);
 }
 
 TEST_CASE("bonds out of (i, j) order are refused", "[scene]") {
