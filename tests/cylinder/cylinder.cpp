@@ -1,6 +1,6 @@
 // The cylinder driver on tiny specimens: elastic slope against the energy bound of the bond
 // stiffnesses, no damage in the elastic range, tension weaker than compression, reproducibility,
-// and a bad packing line named in the error.
+// a bond's columns (its fields, each once) and a bad packing line named in the error.
 #include "support.hpp"
 
 #include <cylinder/run.hpp>
@@ -132,6 +132,32 @@ TEST_CASE("same seed, same result - another seed, another specimen", "[cylinder]
   CHECK((d.particles != a1.particles || d.bonds != a1.bonds));
   REQUIRE(d.history.size() > 1);
   CHECK(d.history.back().stress != a1.history.back().stress);
+}
+
+TEST_CASE("a bond's columns are its fields, each once", "[cylinder]") {
+  // SortedBonds keeps a Bond column by column and the lane law reads the columns by name: each
+  // name must be its own field, and every field a column
+  Bond b;
+  for (int c = 0; c < Bond::columns; ++c) b.set_column(c, T(c + 1));
+  const auto at = [](int c) { return T(c + 1); };
+  CHECK(b.cpm.kappa == at(Bond::kappa));
+  CHECK(b.cpm.omega == at(Bond::omega));
+  CHECK(b.cpm.eps_n_pl == at(Bond::eps_n_pl));
+  CHECK(b.cpm.eps_t_pl == V3(at(Bond::eps_t_pl), at(Bond::eps_t_pl + 1), at(Bond::eps_t_pl + 2)));
+  CHECK(b.area == at(Bond::area_c));
+  CHECK(b.ref_length == at(Bond::ref_length_c));
+  CHECK(b.inv_length == at(Bond::inv_length_c));
+  CHECK(b.eps_t == V3(at(Bond::eps_t_c), at(Bond::eps_t_c + 1), at(Bond::eps_t_c + 2)));
+  CHECK(sizeof(Bond) == std::size_t(Bond::columns) * sizeof(T)); // no field outside the columns
+  for (int c = 0; c < Bond::columns; ++c) CHECK(b.column(c) == at(c));
+  // a bond made from a Link keeps its values
+  Link l;
+  l.set_geometry(1e-3, 2e-3, 2.9e-3);
+  l.cpm = {0.1, 0.2, 0.3, V3(1, 2, 3)};
+  l.eps_t = V3(4, 5, 6);
+  const Bond o = Bond::of(l);
+  CHECK((o.area == l.area && o.ref_length == l.ref_length && o.inv_length == l.inv_length && o.eps_t == l.eps_t));
+  CHECK((o.cpm.kappa == 0.1 && o.cpm.omega == 0.2 && o.cpm.eps_n_pl == 0.3 && o.cpm.eps_t_pl == V3(1, 2, 3)));
 }
 
 TEST_CASE("a packing file with a bad line stops the run with the line named", "[cylinder]") {
