@@ -54,16 +54,143 @@ bool Rubble<T>::points_at_once(BondState<T>& s, const BondGeometry<T>& g, const 
   return true;
 }
 
+/// The bonds k0, ..., k0 + n - 1 (n <= lane_width) side by side in SIMD lanes, one bond a lane:
+/// the frame, the points' separations, the TSLC law on each point (cohesive_secant_lanes) and the
+/// sums, with the operations of bond_forces' bond-by-bond path and points_at_once in their order,
+/// so a bond gets the same bits whichever pass takes it. The bonds it takes are those
+/// points_at_once takes (all 4 points intact, none damaged further, below the crushing cap), of
+/// blocks neither crushed away nor loose; it returns them (bit l for k0 + l), and the others go
+/// bond by bond. A lane it does not take may compute anything: its results are dropped.
+template <class T>
+[[gnu::flatten, gnu::target_clones("avx2", "default")]] unsigned Rubble<T>::bond_lanes(std::size_t k0, std::size_t count, BondRecord* out) noexcept {
+  constexpr int W = lane_width;
+  using V = Lanes<T, W>;
+  using L3 = LaneVec3<T, W>;
+  std::size_t k[W];
+  unsigned want = 0;
+  for (int l = 0; l < W; ++l) {
+    k[l] = k0 + (std::size_t(l) < count ? std::size_t(l) : 0);
+    if (std::size_t(l) >= count || !bonds_.alive[k[l]]) continue;
+    const std::size_t i = std::size_t(bonds_.pair[k[l]].i), j = std::size_t(bonds_.pair[k[l]].j);
+    if (eroded_[i] | eroded_[j] | loose_[i] | loose_[j]) continue;
+    bool failed = false;
+    for (const CohesiveState<T>& st : bonds_.state[k[l]].point) failed |= st.failed;
+    if (!failed) want |= 1u << l;
+  }
+  if (want == 0) return 0;
+  const BondGeometry<T>* g[W];
+  const Mat3<T>* Ri[W];
+  const Mat3<T>* Rj[W];
+  const Vec3<T>* xi[W];
+  const Vec3<T>* xj[W];
+  for (int l = 0; l < W; ++l) {
+    g[l] = &geometry_[std::size_t(bonds_.state[k[l]].face)];
+    const scene::Pair& pr = bonds_.pair[k[l]];
+    Ri[l] = &rot_[std::size_t(pr.i)];
+    Rj[l] = &rot_[std::size_t(pr.j)];
+    xi[l] = &p_.position[std::size_t(pr.i)];
+    xj[l] = &p_.position[std::size_t(pr.j)];
+  }
+  const auto lanes = [&](auto f) __attribute__((always_inline)) { return V([&](auto l) { return f(int(l)); }); };
+  // column a of each lane's R (a: the lane's g->axis, u or v)
+  const auto column = [&](const Mat3<T>* const* R, const int* a) __attribute__((always_inline)) {
+    return L3::gather([&](int l) -> const T* { return R[l]->data() + 3 * a[l]; });
+  };
+  // R mid in Eigen's order for a Mat3 times a Vec3: the rows a packet takes summed (a + b) + c,
+  // the others (the scalar tail) a + (b + c)
+  const auto turn = [&](const Mat3<T>* const* R, const L3& mid) __attribute__((always_inline)) {
+    const auto term = [&](int c, int m, const V& x) __attribute__((always_inline)) { return lanes([&](int l) { return (*R[l])(c, m); }) * x; };
+    const auto row = [&](int c) __attribute__((always_inline)) {
+      const V a = term(c, 0, mid.x), b = term(c, 1, mid.y), e = term(c, 2, mid.z);
+      return icefrac::detail::eigen_sum3_first_two<T>() && c < 2 ? V((a + b) + e) : V(a + (b + e));
+    };
+    return L3{row(0), row(1), row(2)};
+  };
+  int axis[W], ua[W], va[W];
+  for (int l = 0; l < W; ++l) {
+    axis[l] = g[l]->axis;
+    ua[l] = g[l]->u;
+    va[l] = g[l]->v;
+  }
+  // the bond frame (bond_forces)
+  const V sign = lanes([&](int l) { return g[l]->sign; });
+  const L3 Riu = column(Ri, ua), Rju = column(Rj, ua);
+  const L3 nn = sign * column(Ri, axis) + sign * column(Rj, axis);
+  const L3 n = nn * V(V(T(1)) / stdx::sqrt(nn.squared_norm()));
+  L3 t1 = Riu + Rju;
+  t1 -= t1.dot(n) * n;
+  t1 = t1 * V(V(T(1)) / stdx::sqrt(t1.squared_norm()));
+  const L3 t2 = n.cross(t1);
+  const L3 ci = turn(Ri, L3::gather([&](int l) -> const Vec3<T>& { return g[l]->mid_i; }));
+  const L3 cj = turn(Rj, L3::gather([&](int l) -> const Vec3<T>& { return g[l]->mid_j; }));
+  const V qu = lanes([&](int l) { return g[l]->qu; }), qv = lanes([&](int l) { return g[l]->qv; });
+  const L3 ui = qu * Riu, uj = qu * Rju;
+  const L3 vi = qv * column(Ri, va), vj = qv * column(Rj, va);
+  const L3 pi = L3::gather([&](int l) -> const Vec3<T>& { return *xi[l]; });
+  const L3 pj = L3::gather([&](int l) -> const Vec3<T>& { return *xj[l]; });
+  const L3 d0 = (pj - pi) + (cj - ci), du = uj - ui, dv = vj - vi;
+  // the 4 points (points_at_once): su = -1, -1, +1, +1 and sv = -1, +1, -1, +1
+  const CohesiveLaneLaw<T, W> law =
+      CohesiveLaneLaw<T, W>::gather([&](int l) -> const CohesiveLaneConstants<T>& { return lane_laws_[g[l]->law]; });
+  const V share = lanes([&](int l) { return g[l]->share; }), cap = lanes([&](int l) { return -g[l]->cap; });
+  const auto dot = [](const L3& d, const L3& e) { return V((d.x * e.x + d.y * e.y) + d.z * e.z); };
+  const L3 dm = d0 - du, dp = d0 + du;
+  L3 F[4];
+  V lmax[4];
+  auto done = V(T(0)) == V(T(0));
+#pragma GCC unroll 4
+  for (int q = 0; q < 4; ++q) {
+    const L3& e = q & 2 ? dp : dm;
+    const L3 d = q & 1 ? e + dv : e - dv;
+    const V closure = lanes([&](int l) { return bonds_.state[k[l]].closure[std::size_t(q)]; });
+    const V lambda_max = lanes([&](int l) { return bonds_.state[k[l]].point[std::size_t(q)].lambda_max; });
+    const V secant = lanes([&](int l) { return bonds_.state[k[l]].secant[std::size_t(q)]; });
+    std::array<V, 3> traction;
+    done = done && cohesive_secant_lanes<T, W>(law, lambda_max, secant, {dot(d, t1), dot(d, t2), V(dot(d, n) - closure)}, traction, lmax[q]);
+    const V fn = share * traction[2];
+    if (opt_.crushing) done = done && !(fn < cap);
+    const V fs1 = share * traction[0], fs2 = share * traction[1];
+    F[q] = (fs1 * t1 + fs2 * t2) + fn * n;
+  }
+  unsigned took = 0;
+  for (int l = 0; l < W; ++l)
+    if (((want >> l) & 1u) && done[l]) took |= 1u << l;
+  if (took == 0) return 0;
+  const L3 total = (F[0] + F[1]) + (F[2] + F[3]);
+  const L3 fu = (F[2] + F[3]) - (F[0] + F[1]);
+  const L3 fv = (F[1] + F[3]) - (F[0] + F[2]);
+  const V half(T(0.5)); // x / 2 == x * 0.5: both the correctly rounded half
+  const L3 point = (((pi + ci) + pj) + cj) * half;
+  const L3 moment = ((ui + uj) * half).cross(fu) + ((vi + vj) * half).cross(fv);
+  // the torques on i and j (Interactions::store)
+  const L3 torque_i = (point - pi).cross(total) + moment;
+  const L3 torque_j = (point - pj).cross(L3{-total.x, -total.y, -total.z}) - moment;
+  for (int l = 0; l < W; ++l) {
+    if (!((took >> l) & 1u)) continue;
+    BondState<T>& s = bonds_.state[k[l]];
+    s.dissipated = T(0);
+    s.crushed = T(0);
+    s.lanes = true;
+    s.across = true;
+    for (int q = 0; q < 4; ++q) s.point[std::size_t(q)].lambda_max = lmax[q][l];
+    out[l].force = total.lane(l);
+    out[l].torque[0] = torque_i.lane(l);
+    out[l].torque[1] = torque_j.lane(l);
+  }
+  return took;
+}
+
 /// Each bond's 4 points through the mixed-mode TSLC law (parallel over bonds), the compression
 /// cap C_x on each point's share of the face, the work and dissipation books, then the sums.
 template <class T> void Rubble<T>::bond_forces() {
-  bonds_.compute(p_, [&](std::size_t, const scene::Pair& pr, BondState<T>& s) {
+  const auto one = [&](std::size_t, const scene::Pair& pr, BondState<T>& s) {
     scene::PairForce<T> out;
     const BondGeometry<T>& g = geometry_[std::size_t(s.face)];
     const BondLaw<T>& law = laws_[g.law];
     const std::size_t i = std::size_t(pr.i), j = std::size_t(pr.j);
     s.dissipated = T(0);
     s.crushed = T(0);
+    s.across = false;
     if (opt_.work_book) s.work = T(0);
     if (eroded_[i] | eroded_[j] | loose_[i] | loose_[j]) { // a block crushed away or loose takes its bonds with it
       out.keep = false;
@@ -138,7 +265,12 @@ template <class T> void Rubble<T>::bond_forces() {
     out.moment = ((ui + uj) / T(2)).cross(fu) + ((vi + vj) / T(2)).cross(fv);
     out.keep = failed < opt_.intfail;
     return out;
-  });
+  };
+  if (opt_.bond_lanes && !opt_.work_book && !lane_laws_.empty())
+    bonds_.template compute_grouped<lane_width>(
+        p_, [&](std::size_t k0, std::size_t n, BondRecord* out) { return bond_lanes(k0, n, out); }, one);
+  else
+    bonds_.compute(p_, one);
   T dsum = 0, wsum = 0, csum = 0;
   for (std::size_t k = 0; k < bonds_.size(); ++k) {
     dsum += bonds_.state[k].dissipated;

@@ -56,6 +56,16 @@ template <class T> void Rubble<T>::build() {
     s.secant.fill(laws_[at->second].secant(T(0)));
     bonds_.add({f.i, f.j}, s);
   }
+  // the lane pass reads the laws' constants side by side; a law without them (XMU != 1) leaves it to the bond-by-bond pass
+  lane_laws_.clear();
+  for (const BondLaw<T>& law : laws_) {
+    const auto c = CohesiveLaneConstants<T>::of(law);
+    if (!c) {
+      lane_laws_.clear();
+      break;
+    }
+    lane_laws_.push_back(*c);
+  }
   wall_springs_.assign(n, {});
   touches_.assign(n, 0);
   panel_part_.assign(n, Panels{});

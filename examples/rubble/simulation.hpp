@@ -39,6 +39,7 @@
 #include <scene/parallel.hpp>
 #include <scene/particles.hpp>
 
+#include <icefrac/cohesive/cohesive_lanes.hpp>
 #include <icefrac/contact/contact.hpp>
 #include <icefrac/fracture/crushing_cycle.hpp>
 #include <icefrac/hydro/buoyancy_drag.hpp>
@@ -67,6 +68,7 @@ template <class T> struct RunOptions {
   bool pile_up = true;         ///< the ice of a crushed-through block piles up beside the wall instead of vanishing (body_forces.hpp)
   T crush_cycle = T(0);        ///< depth crushed per load-drop cycle against the structure [m] (fracture/crushing_cycle.hpp); 0: a flat C_x
   T crush_residual = T(0);     ///< with crush_cycle: the pressure after a cycle's drop, as a fraction of its peak [-] in [0, 1]
+  bool bond_lanes = true;      ///< the bonds W at a time in SIMD lanes where they can (bonds.hpp, bond_lanes); false: one at a time. The same bits either way
   bool work_book = false;      ///< keep bond_work(), the trapezoidal work of the bond forces: a check of the law's own dissipation (48 bytes read and written per point, and the point-by-point path for every bond)
 };
 
@@ -90,7 +92,8 @@ template <class T> struct BondState {
   std::array<T, 4> secant{};    ///< law.secant(point[q].lambda_max) [-], kept with it (bonds.hpp)
   T dissipated = T(0); ///< this step [J]
   T crushed = T(0);    ///< this step: plastic work of compression [J]
-  bool lanes = false;  ///< this step took the bond's 4 points at once (bonds.hpp, points_at_once)
+  bool lanes = false;  ///< this step took the bond's 4 points at once (bonds.hpp: points_at_once or bond_lanes)
+  bool across = false; ///< this step took the bond in the lane pass, beside other bonds (bonds.hpp, bond_lanes)
   // the work book (RunOptions::work_book), after what every step touches
   T work = T(0);       ///< this step: force times separation increment [J]
   std::array<Vec3<T>, 4> last{Vec3<T>::Zero(), Vec3<T>::Zero(), Vec3<T>::Zero(), Vec3<T>::Zero()}; ///< separation at the previous step [m]
@@ -113,6 +116,8 @@ template <class T> using WallLaw = Contact<LinearNormal<T>, Friction<T>, Viscous
 template <class T> class Rubble {
 public:
   using Panels = std::array<T, panel_count>;
+  /// Bonds per group of the lane pass: the target's vector of T (2 doubles with SSE2, 4 with AVX).
+  static constexpr int lane_width = int(stdx::native_simd<T>::size());
 
   Rubble(Field<T> field, const RubbleMaterial<T>& material, const RunOptions<T>& options)
       : field_(std::move(field)), mat_(material), opt_(options),
@@ -220,6 +225,8 @@ private:
   // bonds.hpp
   void rotations();
   void bond_forces();
+  using BondRecord = typename scene::Interactions<T, BondState<T>>::Stored;
+  unsigned bond_lanes(std::size_t k0, std::size_t count, BondRecord* out) noexcept;
   bool points_at_once(BondState<T>& s, const BondGeometry<T>& g, const BondLaw<T>& law, const std::array<Vec3<T>, 3>& frame,
                      const std::array<Vec3<T>, 3>& offsets, Vec3<T>& total, Vec3<T>& fu, Vec3<T>& fv) const noexcept;
   // block_contacts.hpp
@@ -248,6 +255,7 @@ private:
   std::vector<Mat3<T>> rot_; ///< each block's rotation matrix on this step (orientation fixed until the leapfrog)
   std::vector<BondLaw<T>> laws_;          ///< the distinct bond laws (without scatter: a handful)
   std::vector<BondGeometry<T>> geometry_; ///< per face
+  std::vector<CohesiveLaneConstants<T>> lane_laws_; ///< laws_'s constants for the lane pass (empty: no lane pass)
   scene::Interactions<T, BondState<T>> bonds_;
   scene::Interactions<T, ContactState<T>> contacts_;
   std::vector<scene::Pair> bonded_;

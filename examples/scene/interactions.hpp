@@ -13,6 +13,7 @@
 
 #include <icefrac/core/error.hpp>
 
+#include <algorithm>
 #include <cstdint>
 #include <type_traits>
 #include <utility>
@@ -201,6 +202,33 @@ public:
     });
   }
 
+  /// What apply() reads of one interaction: its force on i and the torques on i and j.
+  struct Stored {
+    Vec3<T> force;
+    Vec3<T> torque[2]; // on i, on j
+  };
+
+  /// compute() W interactions at a time (parallel over the groups): group(k0, n, out) computes
+  /// those of k0, ..., k0 + n - 1 (n <= W) that it can and keeps, writing out[l] for k0 + l
+  /// (the torques as store() makes them: (point - x_i) x F + moment on i, (point - x_j) x (-F) -
+  /// moment on j), and returns the set it did (bit l); law(k, pair, state) does the others. For
+  /// a law with a lane form (SIMD across interactions) that some interactions leave.
+  template <int W, class Group, class Law> void compute_grouped(const Particles<T>& p, Group&& group, Law&& law) {
+    static_assert(W >= 1 && W <= 32);
+    prepare(p.size());
+    const std::size_t n = size();
+    parallel_for(std::ptrdiff_t((n + W - 1) / W), [&](std::ptrdiff_t gg) {
+      const std::size_t k0 = std::size_t(gg) * W, m = std::min<std::size_t>(W, n - k0);
+      const unsigned done = group(k0, m, stored_.data() + k0);
+      for (std::size_t l = 0; l < m; ++l) {
+        const std::size_t k = k0 + l;
+        if ((done >> l) & 1u) continue;
+        if (!alive[k]) clear(k);
+        else store(k, p, law(k, pair[k], state[k]));
+      }
+    });
+  }
+
   /// Adds the stored forces and torques to p.force / p.torque, each particle summing its own
   /// interactions in a fixed order (parallel over particles, deterministic; see sum()).
   void apply(Particles<T>& p) const {
@@ -265,11 +293,6 @@ public:
   }
 
 private:
-  // what apply() reads of one interaction, together in one record (one or two cache lines)
-  struct Stored {
-    Vec3<T> force;
-    Vec3<T> torque[2]; // on i, on j
-  };
 
   void clear(std::size_t k) noexcept {
     stored_[k].force.setZero();

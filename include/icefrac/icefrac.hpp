@@ -8,6 +8,7 @@
 #include "icefrac/bond/cpm_ice.hpp"
 #include "icefrac/bond/cpm_lanes.hpp"
 #include "icefrac/bond/shear_strain.hpp"
+#include "icefrac/cohesive/cohesive_lanes.hpp"
 #include "icefrac/cohesive/cohesive_law.hpp"
 #include "icefrac/cohesive/logistic_damage.hpp"
 #include "icefrac/cohesive/porosity.hpp"

@@ -523,3 +523,92 @@ TEMPLATE_TEST_CASE("a bond's 4 points at once give the forces and moments of the
     CHECK(damaged >= 2);
   }
 }
+
+TEMPLATE_TEST_CASE("the bonds side by side in lanes give the bond-by-bond pass's forces, torques and states bit for bit",
+                   "[rubble][bond][lanes]", float, double) {
+  // a 4 x 3 x 2 stack of cubes, 46 bonds with their own strengths (scatter: every lane its own
+  // law), each block moved and turned its own way; the same poses with the lane pass and without
+  using T = TestType;
+  constexpr int W = Rubble<T>::lane_width;
+  const T b = T(0.5);
+  std::vector<Block<T>> blocks;
+  for (int z = 0; z < 2; ++z)
+    for (int y = 0; y < 3; ++y)
+      for (int x = 0; x < 4; ++x) blocks.push_back(cube<T>(Vec3<T>(T(x) * b, T(y) * b, T(z) * b), b));
+  std::array<std::unique_ptr<Rubble<T>>, 2> runs;
+  for (const bool lanes : {true, false}) {
+    RunOptions<T> opt;
+    opt.structure = false;
+    opt.drift_speed = T(0);
+    opt.scatter = T(0.3);
+    opt.bond_lanes = lanes;
+    runs[lanes ? 0 : 1] = std::make_unique<Rubble<T>>(blocks_field<T>(blocks, T(2) * b), material<T>(), opt);
+  }
+  Rubble<T>& with = *runs[0];
+  Rubble<T>& without = *runs[1];
+  REQUIRE(with.bonds() == 46);
+  const std::size_t n = blocks.size();
+  for (auto& r : runs)
+    for (std::size_t q = 0; q < n; ++q) r->particles().prescribe(q, Vec3<T>::Zero());
+  const auto& law = with.law(0);
+  const T reach = law.curve().rise_end() * std::min(law.delta_I_F(), law.delta_II_F()) / T(8); // [m]
+  test::Uniform u(11);
+  std::vector<Vec3<T>> dir(n), axis(n);
+  for (std::size_t q = 0; q < n; ++q) {
+    dir[q] = Vec3<double>(u(-1, 1), u(-1, 1), u(-1, 1)).cast<T>();
+    axis[q] = Vec3<double>(u(-1, 1), u(-1, 1), u(-1, 1)).normalized().cast<T>();
+  }
+  // every block at `scale` times the reach from its place (plus `push` along x per column, to
+  // close the vertical faces), turned by as much; then one step of both runs, compared
+  const auto pose = [&](T scale, T push, const char* what, bool lanes_expected) {
+    INFO(what);
+    for (auto& r : runs) {
+      auto& p = r->particles();
+      for (std::size_t q = 0; q < n; ++q) {
+        p.position[q] = blocks[q].centre + scale * reach * dir[q] - Vec3<T>(push * reach * T(q % 4), T(0), T(0));
+        p.orientation[q] = Eigen::Quaternion<T>(Eigen::AngleAxis<T>(scale * reach / b, axis[q]));
+      }
+      r->step();
+    }
+    REQUIRE(with.bonds() == without.bonds());
+    std::array<int, W> slots{};
+    int across = 0;
+    for (std::size_t k = 0; k < with.bonds(); ++k) {
+      const BondState<T>& a = with.bond_list().state[k];
+      const BondState<T>& e = without.bond_list().state[k];
+      REQUIRE(with.bond_list().pair[k].i == without.bond_list().pair[k].i);
+      REQUIRE(with.bond_list().pair[k].j == without.bond_list().pair[k].j);
+      REQUIRE(!e.across);
+      if (a.across) {
+        ++slots[k % W];
+        ++across;
+      }
+      for (std::size_t q = 0; q < 4; ++q) {
+        CHECK(a.point[q].lambda_max == e.point[q].lambda_max);
+        CHECK(a.point[q].failed == e.point[q].failed);
+        CHECK(a.closure[q] == e.closure[q]);
+        CHECK(a.secant[q] == e.secant[q]);
+      }
+    }
+    for (std::size_t q = 0; q < n; ++q) {
+      CHECK(with.particles().force[q] == without.particles().force[q]);
+      CHECK(with.particles().torque[q] == without.particles().torque[q]);
+    }
+    CHECK(with.bond_dissipation() == without.bond_dissipation());
+    CHECK(with.crushing_dissipation() == without.crushing_dissipation());
+    if (lanes_expected) // every lane of a group computed some bond
+      for (int l = 0; l < W; ++l) CHECK(slots[std::size_t(l)] > 0);
+    return across;
+  };
+  CHECK(pose(T(0), T(0), "at rest: no separation, lambda 0/0, every bond bond by bond", false) == 0);
+  CHECK(pose(T(1e-3), T(0), "a sheet at rest: tiny separations on the rise", true) == 46);
+  CHECK(pose(T(1), T(0), "loaded on the rise", true) == 46);
+  const int softening = pose(T(24), T(0), "softening: damaged beyond the rise, those bond by bond", false);
+  CHECK(softening < 46);
+  CHECK(pose(T(12), T(0), "unloaded inside lambda_max: the lanes take the secants", true) > softening);
+  CHECK(pose(T(1), T(2000), "closed past the crushing cap: those bond by bond", false) < 46);
+  const std::size_t before = with.bonds();
+  pose(T(400), T(0), "failing: points fail, bonds end", false);
+  CHECK(with.bonds() < before);
+  pose(T(1), T(0), "after failures: the bonds left", false);
+}

@@ -357,6 +357,16 @@ public:
     return lanes<false, W>(lambda_max, Eigen::Array<T, W, 1>::Constant(slope0_), separation, traction); // the secant unused
   }
 
+  /// The end of the curve's linear rise in lambda [-] (0 when the curve does not say), and its
+  /// slope t'(0) [-]: what a lane kernel of other laws' points (cohesive_lanes.hpp) reads.
+  T rise_end() const noexcept { return rise_end_; }
+  T initial_slope() const noexcept { return slope0_; }
+
+  // separations [m] whose squares are normal numbers; lambda is then computed unscaled unless
+  // its square still leaves the normal range (checked)
+  static constexpr T direct_min = sizeof(T) >= sizeof(double) ? T(1e-100) : T(1e-12);
+  static constexpr T direct_max = sizeof(T) >= sizeof(double) ? T(1e100) : T(1e12);
+
   /// t(lambda_max)/lambda_max [-], the secant of the curve that update() unloads and reloads
   /// along: t'(0) on the rise (and at lambda_max = 0).
   T secant(T lambda_max) const noexcept {
@@ -446,10 +456,6 @@ private:
     return true;
   }
 
-  // separations [m] whose squares are normal numbers; lambda is then computed unscaled unless
-  // its square still leaves the normal range (checked)
-  static constexpr T direct_min = sizeof(T) >= sizeof(double) ? T(1e-100) : T(1e-12);
-  static constexpr T direct_max = sizeof(T) >= sizeof(double) ? T(1e100) : T(1e12);
 
   // the direction of (delta_I, delta_II) as their squares a2, b2 over m^2, with (1/L_I, 1/L_II)
   // and q2 = (lambda/m)^2
