@@ -4,6 +4,16 @@
 // a bond is deleted when intfail of its points have failed or a block it holds is crushed through.
 #include "simulation.hpp"
 
+// The lane pass inlined whole (its helpers are lambdas); with GCC on the baseline x86-64 also
+// as an AVX2 clone that the loader picks where the processor has it: the same IEEE operations in
+// VEX form (no FMA: the same bits), with fewer register copies (clang cannot clone a flattened
+// function)
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__AVX2__)
+#define ICEFRAC_RUBBLE_LANES [[gnu::flatten, gnu::target_clones("avx2", "default")]]
+#else
+#define ICEFRAC_RUBBLE_LANES [[gnu::flatten]]
+#endif
+
 namespace icefrac::rubble {
 
 /// Each block's rotation matrix, once per step (parallel over blocks): the bonds read it twice
@@ -62,7 +72,7 @@ bool Rubble<T>::points_at_once(BondState<T>& s, const BondGeometry<T>& g, const 
 /// blocks neither crushed away nor loose; it returns them (bit l for k0 + l), and the others go
 /// bond by bond. A lane it does not take may compute anything: its results are dropped.
 template <class T>
-[[gnu::flatten, gnu::target_clones("avx2", "default")]] unsigned Rubble<T>::bond_lanes(std::size_t k0, std::size_t count, BondRecord* out) noexcept {
+ICEFRAC_RUBBLE_LANES unsigned Rubble<T>::bond_lanes(std::size_t k0, std::size_t count, BondRecord* out) noexcept {
   constexpr int W = lane_width;
   using V = Lanes<T, W>;
   using L3 = LaneVec3<T, W>;
