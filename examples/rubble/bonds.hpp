@@ -193,6 +193,8 @@ ICEFRAC_RUBBLE_LANES unsigned Rubble<T>::bond_lanes(std::size_t k0, std::size_t 
 /// Each bond's 4 points through the mixed-mode TSLC law (parallel over bonds), the compression
 /// cap C_x on each point's share of the face, the work and dissipation books, then the sums.
 template <class T> void Rubble<T>::bond_forces() {
+  // with the lane pass a bond comes here only when points_at_once would refuse it as well
+  const bool grouped = opt_.bond_lanes && !opt_.work_book && !lane_laws_.empty();
   const auto one = [&](std::size_t, const scene::Pair& pr, BondState<T>& s) {
     scene::PairForce<T> out;
     const BondGeometry<T>& g = geometry_[std::size_t(s.face)];
@@ -227,7 +229,7 @@ template <class T> void Rubble<T>::bond_forces() {
     // sum F_q, sum su F_q, sum sv F_q over the points: the force and what the moment needs
     Vec3<T> total, fu, fv;
     int failed = 0;
-    s.lanes = points_at_once(s, g, law, {n, t1, t2}, {d0, du, dv}, total, fu, fv);
+    s.lanes = !grouped && points_at_once(s, g, law, {n, t1, t2}, {d0, du, dv}, total, fu, fv);
     if (!s.lanes) {
       // point q at separation d: its force on i (j feels the opposite), zero when it has failed
       const auto point = [&](int q, const Vec3<T>& d) -> Vec3<T> {
@@ -276,7 +278,7 @@ template <class T> void Rubble<T>::bond_forces() {
     out.keep = failed < opt_.intfail;
     return out;
   };
-  if (opt_.bond_lanes && !opt_.work_book && !lane_laws_.empty())
+  if (grouped)
     bonds_.template compute_grouped<lane_width>(
         p_, [&](std::size_t k0, std::size_t n, BondRecord* out) { return bond_lanes(k0, n, out); }, one);
   else
