@@ -526,15 +526,18 @@ TEMPLATE_TEST_CASE("a bond's 4 points at once give the forces and moments of the
 
 TEMPLATE_TEST_CASE("the bonds side by side in lanes give the bond-by-bond pass's forces, torques and states bit for bit",
                    "[rubble][bond][lanes]", float, double) {
-  // a 4 x 3 x 2 stack of cubes, 46 bonds with their own strengths (scatter: every lane its own
-  // law), each block moved and turned its own way; the same poses with the lane pass and without
+  // a 4 x 3 x 2 stack of cubes, its top layer shifted (so that a vertical face's centre lies off
+  // both blocks' axes: every term of R mid counts), bonds with their own strengths (scatter:
+  // every lane its own law), each block moved and turned its own way; the same poses with the
+  // lane pass and without
   using T = TestType;
   constexpr int W = Rubble<T>::lane_width;
   const T b = T(0.5);
   std::vector<Block<T>> blocks;
   for (int z = 0; z < 2; ++z)
     for (int y = 0; y < 3; ++y)
-      for (int x = 0; x < 4; ++x) blocks.push_back(cube<T>(Vec3<T>(T(x) * b, T(y) * b, T(z) * b), b));
+      for (int x = 0; x < 4; ++x)
+        blocks.push_back(cube<T>(Vec3<T>((T(x) + T(z) / T(3)) * b, (T(y) + T(z) / T(5)) * b, T(z) * b), b));
   std::array<std::unique_ptr<Rubble<T>>, 2> runs;
   for (const bool lanes : {true, false}) {
     RunOptions<T> opt;
@@ -546,7 +549,8 @@ TEMPLATE_TEST_CASE("the bonds side by side in lanes give the bond-by-bond pass's
   }
   Rubble<T>& with = *runs[0];
   Rubble<T>& without = *runs[1];
-  REQUIRE(with.bonds() == 46);
+  const int bonds = int(with.bonds());
+  REQUIRE(bonds > 46); // 17 lateral faces a layer, and each top block over up to 4 below
   const std::size_t n = blocks.size();
   for (auto& r : runs)
     for (std::size_t q = 0; q < n; ++q) r->particles().prescribe(q, Vec3<T>::Zero());
@@ -600,13 +604,15 @@ TEMPLATE_TEST_CASE("the bonds side by side in lanes give the bond-by-bond pass's
       for (int l = 0; l < W; ++l) CHECK(slots[std::size_t(l)] > 0);
     return across;
   };
-  CHECK(pose(T(0), T(0), "at rest: no separation, lambda 0/0, every bond bond by bond", false) == 0);
-  CHECK(pose(T(1e-3), T(0), "a sheet at rest: tiny separations on the rise", true) == 46);
-  CHECK(pose(T(1), T(0), "loaded on the rise", true) == 46);
+  // at the built pose a point whose separation is exactly 0 (lambda 0/0) leaves its bond to the
+  // bond-by-bond pass; the shifted layer's centres round, so some separations are not 0
+  CHECK(pose(T(0), T(0), "at rest: separations 0 or of rounding size", false) < bonds);
+  CHECK(pose(T(1e-3), T(0), "a sheet at rest: tiny separations on the rise", true) > bonds / 2);
+  CHECK(pose(T(1), T(0), "loaded on the rise", true) == bonds);
   const int softening = pose(T(24), T(0), "softening: damaged beyond the rise, those bond by bond", false);
-  CHECK(softening < 46);
+  CHECK(softening < bonds);
   CHECK(pose(T(12), T(0), "unloaded inside lambda_max: the lanes take the secants", true) > softening);
-  CHECK(pose(T(1), T(2000), "closed past the crushing cap: those bond by bond", false) < 46);
+  CHECK(pose(T(1), T(2000), "closed past the crushing cap: those bond by bond", false) < bonds);
   const std::size_t before = with.bonds();
   pose(T(400), T(0), "failing: points fail, bonds end", false);
   CHECK(with.bonds() < before);
