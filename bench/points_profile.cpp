@@ -167,16 +167,19 @@ int main(int argc, char** argv) {
   };
   if (variant(what)) return 0;
   if (!std::strcmp(what, "time")) {
-    const char* names[] = {"eigen", "eigen_floor", "sharp", "sharp_tangent", "rounded", "rounded_tangent"};
-    double best[6] = {1e30, 1e30, 1e30, 1e30, 1e30, 1e30};
+    const char* names[] = {"eigen", "eigen_floor", "sharp", "sharp_tangent", "rounded", "rounded_tangent",
+                           "stage0", "stage6", "stage1", "stage2", "stage3", "stage4", "stage5"};
+    constexpr int n = sizeof(names) / sizeof(names[0]);
+    double best[n];
+    std::fill(best, best + n, 1e30);
     for (int rep = 0; rep < 30; ++rep) // interleaved, best of 30: the machine's load cancels in the ratios
-      for (int v = 0; v < 6; ++v) {
+      for (int v = 0; v < n; ++v) {
         const auto t0 = std::chrono::steady_clock::now();
         for (int k = 0; k < 20; ++k) variant(names[v]);
         const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / (20.0 * 1024);
         best[v] = std::min(best[v], ns);
       }
-    for (int v = 0; v < 6; ++v) std::printf("%-16s %8.1f ns  %5.2fx computeDirect\n", names[v], best[v], best[v] / best[0]);
+    for (int v = 0; v < n; ++v) std::printf("%-16s %8.1f ns  %5.2fx computeDirect\n", names[v], best[v], best[v] / best[0]);
     return 0;
   }
   if (!std::strcmp(what, "hist")) {

@@ -58,7 +58,7 @@ namespace detail {
 /// true deviator's J2 underflows in J2^(3/2) and sin 3 theta became 0/0. Such a deviator is not
 /// traceless (|tr s| is near 3 max|s_ii| instead of a few eps of it), and then its normal part is
 /// rebuilt from differences, ((m0 - m1) + (m0 - m2)) / 3, which are exact for equal components.
-template <class T> Sym6<T> scaled_deviator(const Sym6<T>& m, T& scale) noexcept {
+template <class T> [[gnu::always_inline]] inline Sym6<T> scaled_deviator(const Sym6<T>& m, T& scale) noexcept {
   Sym6<T> s = deviator(m);
   scale = s.cwiseAbs().maxCoeff();
   if (std::abs(s[0] + s[1] + s[2]) > T(0.5) * scale) { // rare: off the hot path
@@ -104,7 +104,7 @@ template <class T> struct Principal {
 };
 
 namespace detail {
-template <class T> void sort3_descending(Vec3<T>& v, Mat3<T>* dirs) noexcept {
+template <class T> [[gnu::always_inline]] inline void sort3_descending(Vec3<T>& v, Mat3<T>* dirs) noexcept {
   auto swap_cols = [&](int i, int j) {
     std::swap(v[i], v[j]);
     if (dirs) dirs->col(i).swap(dirs->col(j));
@@ -148,7 +148,7 @@ template <class T> inline constexpr T separated_pair = T(1) / T(256);
 template <class T, class E = T> struct TrigRoots {
   T sq, mu, sin2a;
 };
-template <class T, class E = T> TrigRoots<T, E> trig_roots(const T& j2, const T& j3) noexcept {
+template <class T, class E = T> [[gnu::always_inline]] inline TrigRoots<T, E> trig_roots(const T& j2, const T& j3) noexcept {
   using std::abs, std::min, std::sqrt;
   const T sq = sqrt(j2);
   const T x = min(T(E(1.5) * std::sqrt(E(3))) * abs(j3) / (j2 * sq), T(E(1))); // |sin 3 theta|
@@ -156,52 +156,30 @@ template <class T, class E = T> TrigRoots<T, E> trig_roots(const T& j2, const T&
   return {sq, T(E(2) / std::sqrt(E(3))) * sq * y, (T(E(1)) - y) * (T(E(1)) + y)};
 }
 
-/// Closed-form eigen-decomposition of a symmetric 3x3 with deflation. The eigenvalue isolated
-/// from the other two (sigma_3 when J3 <= 0, i.e. theta >= 0; sigma_1 otherwise) is the largest
-/// root in magnitude of the deviator's characteristic cubic mu^3 - J2 mu - |J3| = 0, a simple
-/// root with slope >= 1.5 J2 even at the Lode corners (isolated_root). Values alone, away from
-/// the corners (1 - y^2 >= separated_pair), follow from the trigonometric identity of the other
-/// two roots, -mu/2 +- sqrt(J2 (1 - y^2)). Otherwise the isolated eigenvector is a cross product
-/// of two rows of A - lambda I, well conditioned because the isolated eigenvalue lies at least
-/// 0.87 times the spread away from the others, and the remaining pair is the exact 2x2 problem
-/// in the orthogonal plane, so nearly equal eigenvalues keep full absolute accuracy and
-/// orthogonal directions.
-template <class T, bool with_directions> void principal_closed_form(const Sym6<T>& m, Vec3<T>& values, Mat3<T>& dirs) noexcept {
-  const T p = trace(m) / T(3);
-  T scale;
-  const Sym6<T> s = scaled_deviator(m, scale);
-  const T j2 = J2(s), j3 = J3(s);
-  // hydrostatic: every direction is principal. J2 = 0 with scale > 0 is a rounding deviator
-  // (d, d, d, 0, 0, 0) of equal normal components, e.g. diag(sqrt3, sqrt3, sqrt3).
-  if (!(scale > T(0)) || !(j2 > T(0))) {
-    values.setConstant(p);
-    if constexpr (with_directions) dirs.setIdentity();
-    return;
-  }
-  const bool isolated_is_min = j3 <= T(0);
-  const auto [sq, mu, sin2a] = trig_roots(j2, j3);
-  if constexpr (!with_directions) {
-    if (sin2a >= separated_pair<T>) {
-      const T half_gap = sq * std::sqrt(sin2a);
-      if (isolated_is_min)
-        values << T(0.5) * mu + half_gap, T(0.5) * mu - half_gap, -mu;
-      else
-        values << mu, half_gap - T(0.5) * mu, -T(0.5) * mu - half_gap;
-      values = values * scale + Vec3<T>::Constant(p);
-      return;
-    }
-  }
-  const T lam_iso = isolated_is_min ? -mu : mu;
-
-  Mat3<T> A = to_matrix(s);
+/// The unit null direction of A - lambda I, a symmetric 3x3 whose other two eigenvalues lie
+/// away from 0: the largest of the three cross products of its rows, normalised. Its error is
+/// about eps |A|^2 / (g1 g2), g1 and g2 the distances of lambda from the other eigenvalues.
+template <class T> [[gnu::always_inline]] inline Vec3<T> null_direction(const Mat3<T>& A, T lambda) noexcept {
   Mat3<T> M = A;
-  M.diagonal().array() -= lam_iso;
+  M.diagonal().array() -= lambda;
   const Vec3<T> c01 = M.row(0).transpose().cross(M.row(1).transpose());
   const Vec3<T> c02 = M.row(0).transpose().cross(M.row(2).transpose());
   const Vec3<T> c12 = M.row(1).transpose().cross(M.row(2).transpose());
   const T n01 = c01.squaredNorm(), n02 = c02.squaredNorm(), n12 = c12.squaredNorm();
-  Vec3<T> v = n01 >= n02 ? (n01 >= n12 ? c01 : c12) : (n02 >= n12 ? c02 : c12);
-  v.normalize();
+  const bool take01 = n01 >= n02 && n01 >= n12, take02 = !(n01 >= n02) && n02 >= n12;
+  const Vec3<T>& c = take01 ? c01 : take02 ? c02 : c12;
+  return c / std::sqrt(take01 ? n01 : take02 ? n02 : n12);
+}
+
+/// principal_closed_form near a Lode corner, by deflation: the isolated value lam_iso of the
+/// scaled deviator s (sigma_3 when isolated_is_min, else sigma_1), its direction, and the exact
+/// 2x2 problem of the pair in the plane normal to it. Out of line: it is rare, and inlined it
+/// would crowd the main path's registers.
+template <class T, bool with_directions>
+[[gnu::noinline]] void near_corner(const Sym6<T>& s, T scale, T p, bool isolated_is_min, T lam_iso, Vec3<T>& values,
+                                   Mat3<T>& dirs) noexcept {
+  const Mat3<T> A = to_matrix(s);
+  const Vec3<T> v = null_direction(A, lam_iso);
 
   // an orthonormal basis (u, w) of the plane normal to v
   int k = 0; // the axis least aligned with v
@@ -251,6 +229,51 @@ template <class T, bool with_directions> void principal_closed_form(const Sym6<T
   sort3_descending(values, with_directions ? &dirs : nullptr); // rounding can swap a near tie
   values = values * scale + Vec3<T>::Constant(p);
   if constexpr (with_directions) dirs.col(2) = dirs.col(0).cross(dirs.col(1)); // proper rotation
+}
+
+/// Closed-form eigen-decomposition of a symmetric 3x3. The eigenvalue isolated from the other
+/// two (sigma_3 when J3 <= 0, i.e. theta >= 0; sigma_1 otherwise) is the largest root in
+/// magnitude of the deviator's characteristic cubic mu^3 - J2 mu - |J3| = 0, a simple root with
+/// slope >= 1.5 J2 even at the Lode corners (isolated_root). Away from the corners
+/// (1 - y^2 >= separated_pair) the other two follow from the trigonometric identity
+/// -mu/2 +- sqrt(J2 (1 - y^2)), so every gap is at least sqrt(J2)/8, and the directions of
+/// sigma_1 and sigma_3 are null directions of A - sigma I (null_direction), two independent
+/// solves, the third their cross product. Near a corner the isolated direction is that null
+/// direction and the remaining pair the exact 2x2 problem in the plane normal to it (deflation),
+/// so nearly equal eigenvalues keep full absolute accuracy and orthogonal directions.
+template <class T, bool with_directions> void principal_closed_form(const Sym6<T>& m, Vec3<T>& values, Mat3<T>& dirs) noexcept {
+  const T p = trace(m) / T(3);
+  T scale;
+  const Sym6<T> s = scaled_deviator(m, scale);
+  const T j2 = J2(s), j3 = J3(s);
+  // hydrostatic: every direction is principal. J2 = 0 with scale > 0 is a rounding deviator
+  // (d, d, d, 0, 0, 0) of equal normal components, e.g. diag(sqrt3, sqrt3, sqrt3).
+  if (!(scale > T(0)) || !(j2 > T(0))) {
+    values.setConstant(p);
+    if constexpr (with_directions) dirs.setIdentity();
+    return;
+  }
+  const bool isolated_is_min = j3 <= T(0);
+  const auto [sq, mu, sin2a] = trig_roots(j2, j3);
+  if (sin2a >= separated_pair<T>) {
+    const T half_gap = sq * std::sqrt(sin2a);
+    if (isolated_is_min)
+      values << T(0.5) * mu + half_gap, T(0.5) * mu - half_gap, -mu;
+    else
+      values << mu, half_gap - T(0.5) * mu, -T(0.5) * mu - half_gap;
+    if constexpr (with_directions) {
+      // the deviator of s, whose eigenvalues these are: s keeps a trace of a few roundings of
+      // the mean, far above its own size when the mean is much larger than the deviator
+      Mat3<T> A = to_matrix(s);
+      A.diagonal().array() -= (s[0] + s[1] + s[2]) / T(3);
+      dirs.col(0) = null_direction(A, values[0]);
+      dirs.col(2) = null_direction(A, values[2]);
+      dirs.col(1) = dirs.col(2).cross(dirs.col(0)); // a proper rotation
+    }
+    values = values * scale + Vec3<T>::Constant(p);
+    return;
+  }
+  near_corner<T, with_directions>(s, scale, p, isolated_is_min, isolated_is_min ? -mu : mu, values, dirs);
 }
 } // namespace detail
 

@@ -1,10 +1,10 @@
 #pragma once
-// principal() (core/invariants.hpp) over SIMD lanes, bit for bit: the closed form with
-// deflation, its directions and its sort, with Eigen's own operation order for the sums it
-// takes over 3-vectors (dot products, squared norms, the rows of 3x3 products). A lane whose
-// tensor would take one of principal()'s rare branches (a deviator that is not traceless after
-// subtracting the mean, below the smallest normal number, hydrostatic, or a pair of entries
-// that needs rescaling) is reported as not resolved; its outputs are then meaningless. The
+// principal() (core/invariants.hpp) over SIMD lanes, bit for bit: the closed form away from the
+// Lode corners and its directions, with Eigen's own operation order for the sums it takes over
+// 3-vectors (dot products, squared norms, the rows of 3x3 products). A lane whose tensor would
+// take one of principal()'s rare branches (a deviator that is not traceless after subtracting
+// the mean, below the smallest normal number, hydrostatic, or near a Lode corner, where
+// principal() deflates) is reported as not resolved; its outputs are then meaningless. The
 // sums' order is Eigen's with 16-byte vectors (SSE2, the release build); for other vector
 // widths it is not known here and no lane is resolved (principal_lanes_exact).
 #include "icefrac/core/invariants.hpp"
@@ -57,8 +57,12 @@ template <class V> [[gnu::always_inline]] inline void cross_lanes(const V (&a)[3
   c[2] = a[0] * b[1] - a[1] * b[0];
 }
 
-/// principal(m) in every lane; the mask of the lanes that took its main branch.
-template <class V> typename V::mask_type principal_lanes(const V (&m)[6], PrincipalLanes<V>& out) noexcept {
+/// principal()'s deflation near a Lode corner (detail::near_corner) in every lane, from the
+/// scaled deviator s, its scale and mean p and the roots of its cubic; the mask of the lanes
+/// that took its main branch.
+template <class V>
+typename V::mask_type near_corner_lanes(const V (&s)[6], const V& scale, const V& p, const typename V::mask_type& iso_min,
+                                        const TrigRoots<V, typename V::value_type>& roots, PrincipalLanes<V>& out) noexcept {
   using T = typename V::value_type;
   using Mask = typename V::mask_type;
   auto sum3 = [](const V& x0, const V& x1, const V& x2) { return eigen_sum3<T>(x0, x1, x2); };
@@ -67,17 +71,7 @@ template <class V> typename V::mask_type principal_lanes(const V (&m)[6], Princi
     stdx::where(c, r) = a;
     return r;
   };
-  const V p = (m[0] + m[1] + m[2]) / V(T(3));
-  V s[6] = {m[0] - p, m[1] - p, m[2] - p, m[3], m[4], m[5]};
-  V scale = stdx::abs(s[0]);
-  for (int k = 1; k < 6; ++k) scale = stdx::max(scale, stdx::abs(s[k]));
-  Mask ok = !(stdx::abs(s[0] + s[1] + s[2]) > V(T(0.5)) * scale) && scale >= V(std::numeric_limits<T>::min());
-  const V inv_scale = V(T(1)) / stdx::max(scale, V(std::numeric_limits<T>::min()));
-  for (int k = 0; k < 6; ++k) s[k] *= inv_scale;
-  const V j2 = j2_of<V, T>(s), j3 = j3_of<V, T>(s);
-  ok = ok && j2 > V(T(0));
-  const Mask iso_min = j3 <= V(T(0));
-  const auto roots = trig_roots<V, T>(sel(j2 > V(T(0)), j2, V(T(1))), j3);
+  Mask ok(true);
   const V lam_iso = sel(iso_min, -roots.mu, roots.mu);
 
   const V r2 = V(inv_sqrt2<T>);
@@ -175,6 +169,72 @@ template <class V> typename V::mask_type principal_lanes(const V (&m)[6], Princi
   V c2[3];
   cross_lanes(c0, c1, c2); // a proper rotation
   for (int i = 0; i < 3; ++i) out.dirs[i][2] = c2[i];
+  return ok;
+}
+
+/// principal(m) in every lane; the mask of the lanes that took its main branch.
+template <class V> typename V::mask_type principal_lanes(const V (&m)[6], PrincipalLanes<V>& out) noexcept {
+  using T = typename V::value_type;
+  using Mask = typename V::mask_type;
+  auto sum3 = [](const V& x0, const V& x1, const V& x2) { return eigen_sum3<T>(x0, x1, x2); };
+  auto sel = [](const Mask& c, const V& a, const V& b) {
+    V r = b;
+    stdx::where(c, r) = a;
+    return r;
+  };
+  const V p = (m[0] + m[1] + m[2]) / V(T(3));
+  V s[6] = {m[0] - p, m[1] - p, m[2] - p, m[3], m[4], m[5]};
+  V scale = stdx::abs(s[0]);
+  for (int k = 1; k < 6; ++k) scale = stdx::max(scale, stdx::abs(s[k]));
+  Mask ok = !(stdx::abs(s[0] + s[1] + s[2]) > V(T(0.5)) * scale) && scale >= V(std::numeric_limits<T>::min());
+  const V inv_scale = V(T(1)) / stdx::max(scale, V(std::numeric_limits<T>::min()));
+  for (int k = 0; k < 6; ++k) s[k] *= inv_scale;
+  const V j2 = j2_of<V, T>(s), j3 = j3_of<V, T>(s);
+  ok = ok && j2 > V(T(0));
+  const Mask iso_min = j3 <= V(T(0));
+  const auto roots = trig_roots<V, T>(sel(j2 > V(T(0)), j2, V(T(1))), j3);
+  const Mask corner = !(roots.sin2a >= V(separated_pair<T>)); // where principal() deflates
+  const V half_gap = roots.sq * stdx::sqrt(stdx::max(roots.sin2a, V(T(0))));
+  const V half_mu = V(T(0.5)) * roots.mu;
+  const V val[3] = {sel(iso_min, half_mu + half_gap, roots.mu), sel(iso_min, half_mu - half_gap, half_gap - half_mu),
+                    sel(iso_min, -roots.mu, -half_mu - half_gap)};
+
+  const V r2 = V(inv_sqrt2<T>);
+  const V q = (s[0] + s[1] + s[2]) / V(T(3)); // the trace left in s, as principal() removes it
+  const V A[3][3] = {{s[0] - q, r2 * s[5], r2 * s[4]}, {r2 * s[5], s[1] - q, r2 * s[3]}, {r2 * s[4], r2 * s[3], s[2] - q}};
+  auto null_direction = [&](const V& lam, V (&v)[3]) { // detail::null_direction
+    const V M[3][3] = {{A[0][0] - lam, A[0][1], A[0][2]}, {A[1][0], A[1][1] - lam, A[1][2]}, {A[2][0], A[2][1], A[2][2] - lam}};
+    V c01[3], c02[3], c12[3];
+    cross_lanes(M[0], M[1], c01);
+    cross_lanes(M[0], M[2], c02);
+    cross_lanes(M[1], M[2], c12);
+    const V n01 = sum3(c01[0] * c01[0], c01[1] * c01[1], c01[2] * c01[2]);
+    const V n02 = sum3(c02[0] * c02[0], c02[1] * c02[1], c02[2] * c02[2]);
+    const V n12 = sum3(c12[0] * c12[0], c12[1] * c12[1], c12[2] * c12[2]);
+    const Mask take01 = n01 >= n02 && n01 >= n12, take02 = !(n01 >= n02) && n02 >= n12;
+    const V n = sel(take01, n01, sel(take02, n02, n12));
+    ok = ok && (corner || n > V(T(0)));
+    const V root = stdx::sqrt(sel(n > V(T(0)), n, V(T(1))));
+    for (int i = 0; i < 3; ++i) v[i] = sel(take01, c01[i], sel(take02, c02[i], c12[i])) / root;
+  };
+  V d0[3], d1[3], d2[3];
+  null_direction(val[0], d0);
+  null_direction(val[2], d2);
+  cross_lanes(d2, d0, d1); // a proper rotation
+  for (int a = 0; a < 3; ++a) out.values[a] = val[a] * scale + p;
+  for (int i = 0; i < 3; ++i) {
+    out.dirs[i][0] = d0[i];
+    out.dirs[i][1] = d1[i];
+    out.dirs[i][2] = d2[i];
+  }
+  if (stdx::any_of(ok && corner)) {
+    PrincipalLanes<V> c;
+    ok = ok && (!corner || near_corner_lanes(s, scale, p, iso_min, roots, c));
+    for (int a = 0; a < 3; ++a) {
+      stdx::where(corner, out.values[a]) = c.values[a];
+      for (int i = 0; i < 3; ++i) stdx::where(corner, out.dirs[i][a]) = c.dirs[i][a];
+    }
+  }
   return ok;
 }
 
