@@ -6,6 +6,8 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <cstring>
+
 using namespace icefrac;
 using icefrac::test::eps;
 
@@ -147,6 +149,36 @@ TEMPLATE_TEST_CASE("closed-form principal values against Eigen's SelfAdjointEige
       }
     }
   }
+}
+
+// principal() takes the directions of sigma_1 and sigma_3 as null directions of A - sigma I
+// where sin^2 of the Lode distance to a corner is at least 1/256, and deflates nearer: a pair
+// (1, 1 - g) beside -2 + g, whose half gap is g/2 = sqrt(J2 sin^2 a), crosses that line at
+// g = 0.1954 (g^2 = J2(g) / 64). On both sides the
+// decomposition must stay backward stable, orthonormal and proper (the tolerances of
+// check_against_eigen), and its values must be principal_values' own bits: both take the same
+// closed form on each side.
+TEMPLATE_TEST_CASE("principal() across the line between the null-direction and the deflation paths", "[principal]", float,
+                   double) {
+  using T = TestType;
+  std::mt19937_64 rng(15);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto same_bits = [](T a, T b) { return std::memcmp(&a, &b, sizeof(T)) == 0; };
+  int both_sides[2] = {0, 0};
+  for (int n = 0; n < 400; ++n) {
+    const double g = 0.1954 * (1.0 + 0.5 * u(rng)), scale = std::pow(10.0, 9.0 * u(rng)), mean = u(rng) * scale;
+    for (const Vec3<double> lam : {Vec3<double>(1, 1 - g, -2 + g), Vec3<double>(2 - g, -1 + g, -1)}) {
+      const Vec3<double> l = lam * scale + Vec3<double>::Constant(mean);
+      check_against_eigen<T>(l, rng);
+      const Eigen::Matrix3d Q = test::random_rotation<double>(rng);
+      const Sym6<T> m = from_matrix<double>(Q * l.asDiagonal() * Q.transpose()).template cast<T>();
+      const Vec3<T> a = principal(m).values, b = principal_values(m);
+      CHECK((same_bits(a[0], b[0]) && same_bits(a[1], b[1]) && same_bits(a[2], b[2])));
+    }
+    ++both_sides[g > 0.1954];
+  }
+  CHECK(both_sides[0] > 100);
+  CHECK(both_sides[1] > 100);
 }
 
 TEMPLATE_TEST_CASE("principal directions of a separated spectrum match Eigen's up to sign", "[principal]", float, double) {

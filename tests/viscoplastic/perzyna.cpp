@@ -231,8 +231,11 @@ TEMPLATE_TEST_CASE("power-law Perzyna: backward Euler satisfies Lambda = gamma d
     REQUIRE(r.status == Status::ok);
     if (!r.plastic) continue;
     const Vec3<T> p = principal_values(r.state.stress);
-    // single-plane returns only: there d eps_vp = Lambda g with |g| known
-    if (std::min(p[0] - p[1], p[1] - p[2]) < T(1e-3) * (p[0] - p[2])) continue;
+    // single-plane returns only: there d eps_vp = Lambda g with |g| known; an apex return is
+    // hydrostatic up to the rebuild's roundings, a spread of a few ulps of |sigma|
+    const T spread = p[0] - p[2];
+    if (spread <= T(1024) * eps<T> * p.cwiseAbs().maxCoeff()) continue;
+    if (std::min(p[0] - p[1], p[1] - p[2]) < T(1e-3) * spread) continue;
     const T s30 = std::sin(deg(T(30)));
     const T gnorm = std::sqrt((1 + s30) * (1 + s30) + (1 - s30) * (1 - s30)) / 2;
     const T Lambda = r.state.plastic_strain.norm() / gnorm;
