@@ -167,7 +167,7 @@ TEMPLATE_TEST_CASE("principal() across the line between the null-direction and t
   int both_sides[2] = {0, 0};
   for (int n = 0; n < 400; ++n) {
     const double g = 0.1954 * (1.0 + 0.5 * u(rng)), scale = std::pow(10.0, 9.0 * u(rng)), mean = u(rng) * scale;
-    for (const Vec3<double> lam : {Vec3<double>(1, 1 - g, -2 + g), Vec3<double>(2 - g, -1 + g, -1)}) {
+    for (const Vec3<double>& lam : {Vec3<double>(1, 1 - g, -2 + g), Vec3<double>(2 - g, -1 + g, -1)}) {
       const Vec3<double> l = lam * scale + Vec3<double>::Constant(mean);
       check_against_eigen<T>(l, rng);
       const Eigen::Matrix3d Q = test::random_rotation<double>(rng);

@@ -57,6 +57,34 @@ template <class V> [[gnu::always_inline]] inline void cross_lanes(const V (&a)[3
   c[2] = a[0] * b[1] - a[1] * b[0];
 }
 
+/// detail::null_direction in every lane: v, the unit null direction of A - lambda I; the mask of
+/// the lanes whose largest cross product is not zero (elsewhere v is that product unscaled).
+template <class V>
+[[gnu::always_inline]] inline typename V::mask_type null_direction_lanes(const V (&A)[3][3], const V& lam, V (&v)[3]) noexcept {
+  using T = typename V::value_type;
+  using Mask = typename V::mask_type;
+  auto sum3 = [](const V& x0, const V& x1, const V& x2) { return eigen_sum3<T>(x0, x1, x2); };
+  auto sel = [](const Mask& c, const V& a, const V& b) {
+    V r = b;
+    stdx::where(c, r) = a;
+    return r;
+  };
+  const V M[3][3] = {{A[0][0] - lam, A[0][1], A[0][2]}, {A[1][0], A[1][1] - lam, A[1][2]}, {A[2][0], A[2][1], A[2][2] - lam}};
+  V c01[3], c02[3], c12[3];
+  cross_lanes(M[0], M[1], c01);
+  cross_lanes(M[0], M[2], c02);
+  cross_lanes(M[1], M[2], c12);
+  const V n01 = sum3(c01[0] * c01[0], c01[1] * c01[1], c01[2] * c01[2]);
+  const V n02 = sum3(c02[0] * c02[0], c02[1] * c02[1], c02[2] * c02[2]);
+  const V n12 = sum3(c12[0] * c12[0], c12[1] * c12[1], c12[2] * c12[2]);
+  const Mask take01 = n01 >= n02 && n01 >= n12, take02 = !(n01 >= n02) && n02 >= n12;
+  const V n = sel(take01, n01, sel(take02, n02, n12));
+  const Mask positive = n > V(T(0));
+  const V root = stdx::sqrt(sel(positive, n, V(T(1))));
+  for (int i = 0; i < 3; ++i) v[i] = sel(take01, c01[i], sel(take02, c02[i], c12[i])) / root;
+  return positive;
+}
+
 /// principal()'s deflation near a Lode corner (detail::near_corner) in every lane, from the
 /// scaled deviator s, its scale and mean p and the roots of its cubic; the mask of the lanes
 /// that took its main branch.
@@ -76,23 +104,8 @@ typename V::mask_type near_corner_lanes(const V (&s)[6], const V& scale, const V
 
   const V r2 = V(inv_sqrt2<T>);
   const V A[3][3] = {{s[0], r2 * s[5], r2 * s[4]}, {r2 * s[5], s[1], r2 * s[3]}, {r2 * s[4], r2 * s[3], s[2]}};
-  const V M[3][3] = {{A[0][0] - lam_iso, A[0][1], A[0][2]}, {A[1][0], A[1][1] - lam_iso, A[1][2]}, {A[2][0], A[2][1], A[2][2] - lam_iso}};
-  V c01[3], c02[3], c12[3];
-  cross_lanes(M[0], M[1], c01);
-  cross_lanes(M[0], M[2], c02);
-  cross_lanes(M[1], M[2], c12);
-  const V n01 = sum3(c01[0] * c01[0], c01[1] * c01[1], c01[2] * c01[2]);
-  const V n02 = sum3(c02[0] * c02[0], c02[1] * c02[1], c02[2] * c02[2]);
-  const V n12 = sum3(c12[0] * c12[0], c12[1] * c12[1], c12[2] * c12[2]);
-  const Mask take01 = n01 >= n02 && n01 >= n12, take02 = !(n01 >= n02) && n02 >= n12;
   V v[3];
-  for (int i = 0; i < 3; ++i) v[i] = sel(take01, c01[i], sel(take02, c02[i], c12[i]));
-  { // normalize(): divided by the root of the squared norm when it is positive
-    const V z = sum3(v[0] * v[0], v[1] * v[1], v[2] * v[2]);
-    ok = ok && z > V(T(0));
-    const V root = stdx::sqrt(sel(z > V(T(0)), z, V(T(1))));
-    for (int i = 0; i < 3; ++i) v[i] = v[i] / root;
-  }
+  ok = ok && null_direction_lanes(A, lam_iso, v);
   // the axis least aligned with v, as a unit vector
   const V a0 = stdx::abs(v[0]), a1 = stdx::abs(v[1]), a2 = stdx::abs(v[2]);
   const Mask k1 = a1 < a0;
@@ -176,7 +189,6 @@ typename V::mask_type near_corner_lanes(const V (&s)[6], const V& scale, const V
 template <class V> typename V::mask_type principal_lanes(const V (&m)[6], PrincipalLanes<V>& out) noexcept {
   using T = typename V::value_type;
   using Mask = typename V::mask_type;
-  auto sum3 = [](const V& x0, const V& x1, const V& x2) { return eigen_sum3<T>(x0, x1, x2); };
   auto sel = [](const Mask& c, const V& a, const V& b) {
     V r = b;
     stdx::where(c, r) = a;
@@ -202,24 +214,8 @@ template <class V> typename V::mask_type principal_lanes(const V (&m)[6], Princi
   const V r2 = V(inv_sqrt2<T>);
   const V q = (s[0] + s[1] + s[2]) / V(T(3)); // the trace left in s, as principal() removes it
   const V A[3][3] = {{s[0] - q, r2 * s[5], r2 * s[4]}, {r2 * s[5], s[1] - q, r2 * s[3]}, {r2 * s[4], r2 * s[3], s[2] - q}};
-  auto null_direction = [&](const V& lam, V (&v)[3]) { // detail::null_direction
-    const V M[3][3] = {{A[0][0] - lam, A[0][1], A[0][2]}, {A[1][0], A[1][1] - lam, A[1][2]}, {A[2][0], A[2][1], A[2][2] - lam}};
-    V c01[3], c02[3], c12[3];
-    cross_lanes(M[0], M[1], c01);
-    cross_lanes(M[0], M[2], c02);
-    cross_lanes(M[1], M[2], c12);
-    const V n01 = sum3(c01[0] * c01[0], c01[1] * c01[1], c01[2] * c01[2]);
-    const V n02 = sum3(c02[0] * c02[0], c02[1] * c02[1], c02[2] * c02[2]);
-    const V n12 = sum3(c12[0] * c12[0], c12[1] * c12[1], c12[2] * c12[2]);
-    const Mask take01 = n01 >= n02 && n01 >= n12, take02 = !(n01 >= n02) && n02 >= n12;
-    const V n = sel(take01, n01, sel(take02, n02, n12));
-    ok = ok && (corner || n > V(T(0)));
-    const V root = stdx::sqrt(sel(n > V(T(0)), n, V(T(1))));
-    for (int i = 0; i < 3; ++i) v[i] = sel(take01, c01[i], sel(take02, c02[i], c12[i])) / root;
-  };
   V d0[3], d1[3], d2[3];
-  null_direction(val[0], d0);
-  null_direction(val[2], d2);
+  ok = ok && (corner || (null_direction_lanes(A, val[0], d0) && null_direction_lanes(A, val[2], d2)));
   cross_lanes(d2, d0, d1); // a proper rotation
   for (int a = 0; a < 3; ++a) out.values[a] = val[a] * scale + p;
   for (int i = 0; i < 3; ++i) {
