@@ -104,6 +104,16 @@ template <class T> bool same_bits(const std::vector<Vec3<T>>& a, const std::vect
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3<T>)) == 0;
 }
 
+/// A lane run against the reference (the scalar pass on one part): bonds ended, positions, spins
+/// and shear states, every bit.
+template <class T> void check_same_run(const Run<T>& r, const Run<T>& ref, int w, int threads, int parts) {
+  INFO("W = " << w << ", threads " << threads << ", parts " << parts);
+  CHECK(r.ended == ref.ended);
+  CHECK(same_bits(r.x, ref.x));
+  CHECK(same_bits(r.w, ref.w));
+  CHECK(same_bits(r.shear, ref.shear));
+}
+
 // sorted: SortedBonds cut into `parts` parts (a particle weighing particle_cost bonds), its
 // bonds in lanes of W when W > 0, its particles integrated part by part (team_particles), or
 // each as soon as its sums are complete when `finish` (compute_*and_finish_in_team); else
@@ -238,12 +248,7 @@ TEMPLATE_TEST_CASE("bonds computed in SIMD lanes give the scalar bond pass's bit
   const sbt::Run<T> ref = sbt::run<T>(1, false, 1, steps);
   REQUIRE(ref.x.size() > 50);
   REQUIRE(ref.ended > 0);
-  const auto check = [&](const sbt::Run<T>& r, int w, int threads, int parts) {
-    INFO("W = " << w << ", threads " << threads << ", parts " << parts);
-    CHECK(r.ended == ref.ended);
-    CHECK(sbt::same_bits(r.x, ref.x));
-    CHECK(sbt::same_bits(r.w, ref.w));
-  };
+  const auto check = [&](const sbt::Run<T>& r, int w, int threads, int parts) { sbt::check_same_run(r, ref, w, threads, parts); };
   // the target's width (2 doubles, 4 floats in the baseline build) on 2 threads with cross
   // bonds, and 2, 4, 8 lanes (deduce_t's other ABIs; fixed_size for 8) on one thread, the
   // parts then taken in turn (a loaded machine makes every 2-thread region wait); a block's
@@ -266,13 +271,7 @@ TEMPLATE_TEST_CASE("bond states kept column by column give the scalar bond pass'
   constexpr int steps = 70;
   const sbt::Run<T> ref = sbt::run<T>(1, false, 1, steps);
   REQUIRE(ref.ended > 0);
-  const auto check = [&](const sbt::Run<T>& r, int w, int threads, int parts) {
-    INFO("W = " << w << ", threads " << threads << ", parts " << parts);
-    CHECK(r.ended == ref.ended);
-    CHECK(sbt::same_bits(r.x, ref.x));
-    CHECK(sbt::same_bits(r.w, ref.w));
-    CHECK(sbt::same_bits(r.shear, ref.shear));
-  };
+  const auto check = [&](const sbt::Run<T>& r, int w, int threads, int parts) { sbt::check_same_run(r, ref, w, threads, parts); };
   constexpr int native = int(stdx::native_simd<T>::size());
   check(sbt::run<T, 0, true>(2, true, 3, steps), 0, 2, 3); // the scalar pass on the columns
   check(sbt::run<T, native, true>(2, true, 3, steps), native, 2, 3);
