@@ -142,7 +142,7 @@ public:
     bond_forces();
     contact_forces();
     body_forces();
-    scene::leapfrog(p_, newton_, dt_, rot_);
+    scene::leapfrog_two_pass(p_, newton_, dt_, rot_);
     ++steps_;
     time_ = dt_ * T(steps_);
     structure_y_ = -opt_.drift_speed * dt_ * T(steps_); // no accumulated rounding

@@ -68,16 +68,11 @@ template <class T> Eigen::Quaternion<T> renormalized(const Eigen::Quaternion<T>&
 }
 } // namespace detail
 
-/// One step of particle q: v(t + dt/2) = v(t - dt/2) + dt a(t), x(t + dt) = x(t) + dt v(t + dt/2)
-/// (seed 002 eq 3), and the same for rotations (eq 4). Damping scales each acceleration component
-/// by 1 - damping sign(a_k v_k), with v_k estimated at time t (v + a dt/2), for translations and
-/// rotations alike, as Yade's cundallDamp2nd. Blocked degrees of freedom keep their velocity.
-/// Reads and writes particle q only, so a driver may call it in its own loop over particles
-/// (right after q's force is summed: one pass over the particles instead of two).
-/// `rotation`, when given, is q's orientation as a matrix (a driver that built it this step).
+namespace detail {
+/// integrate()'s first half: particle q's velocities v(t + dt/2), w(t + dt/2).
 template <class T>
-[[gnu::always_inline]] inline void integrate(Particles<T>& p, const Newton<T>& nw, T dt, std::size_t q,
-                                             const Mat3<T>* rotation = nullptr) noexcept {
+[[gnu::always_inline]] inline void update_velocities(Particles<T>& p, const Newton<T>& nw, T dt, std::size_t q,
+                                                     const Mat3<T>* rotation) noexcept {
   Vec3<T>& v = p.velocity[q];
   Vec3<T>& w = p.angular_velocity[q];
   const std::uint8_t blocked = p.blocked[q];
@@ -107,11 +102,33 @@ template <class T>
       w[0] = w[1] = T(0);
     }
   }
+}
+
+/// integrate()'s second half: particle q's position and orientation at t + dt from its new velocities.
+template <class T>
+[[gnu::always_inline]] inline void update_pose(Particles<T>& p, const Newton<T>& nw, T dt, std::size_t q) noexcept {
+  const Vec3<T>& v = p.velocity[q];
+  const Vec3<T>& w = p.angular_velocity[q];
   p.position[q] += dt * v;
   const Vec3<T>& I = p.inertia[q];
   const bool sphere = I[0] == I[1] && I[1] == I[2];
   if (!(sphere && !nw.orientations) && w.squaredNorm() > T(0))
-    p.orientation[q] = detail::renormalized(Eigen::Quaternion<T>(detail::turn(w, dt) * p.orientation[q]));
+    p.orientation[q] = renormalized(Eigen::Quaternion<T>(turn(w, dt) * p.orientation[q]));
+}
+} // namespace detail
+
+/// One step of particle q: v(t + dt/2) = v(t - dt/2) + dt a(t), x(t + dt) = x(t) + dt v(t + dt/2)
+/// (seed 002 eq 3), and the same for rotations (eq 4). Damping scales each acceleration component
+/// by 1 - damping sign(a_k v_k), with v_k estimated at time t (v + a dt/2), for translations and
+/// rotations alike, as Yade's cundallDamp2nd. Blocked degrees of freedom keep their velocity.
+/// Reads and writes particle q only, so a driver may call it in its own loop over particles
+/// (right after q's force is summed: one pass over the particles instead of two).
+/// `rotation`, when given, is q's orientation as a matrix (a driver that built it this step).
+template <class T>
+[[gnu::always_inline]] inline void integrate(Particles<T>& p, const Newton<T>& nw, T dt, std::size_t q,
+                                             const Mat3<T>* rotation = nullptr) noexcept {
+  detail::update_velocities(p, nw, dt, q, rotation);
+  detail::update_pose(p, nw, dt, q);
 }
 
 /// integrate() for every particle (parallel over particles).
@@ -124,6 +141,19 @@ template <class T> void leapfrog(Particles<T>& p, const Newton<T>& nw, T dt, con
   parallel_for(std::ptrdiff_t(p.size()), [&](std::ptrdiff_t q) {
     integrate(p, nw, dt, std::size_t(q), &rotations[std::size_t(q)]);
   });
+}
+
+/// leapfrog() with the given rotations in two passes over the particles, the velocities of all,
+/// then the positions and orientations of all: the same operations per particle as integrate(),
+/// so the same bits, but two short dependency chains per particle instead of one long one, so the
+/// processor overlaps more particles (a scene of many aspherical bodies: the rotation update waits
+/// on the Euler equations' divisions).
+template <class T>
+void leapfrog_two_pass(Particles<T>& p, const Newton<T>& nw, T dt, const std::vector<Mat3<T>>& rotations) {
+  parallel_for(std::ptrdiff_t(p.size()), [&](std::ptrdiff_t q) {
+    detail::update_velocities(p, nw, dt, std::size_t(q), &rotations[std::size_t(q)]);
+  });
+  parallel_for(std::ptrdiff_t(p.size()), [&](std::ptrdiff_t q) { detail::update_pose(p, nw, dt, std::size_t(q)); });
 }
 
 /// Yade's PWaveTimeStep: min over particles of r / sqrt(E / rho) [s], rho from each particle's
