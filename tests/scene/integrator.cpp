@@ -277,3 +277,54 @@ TEMPLATE_TEST_CASE("a torque-free body spinning about a principal axis stays uni
       CHECK(std::abs(std::abs(turned.axis().dot(axis)) - T(1)) <= T(8 * steps) * eps<T>);
     }
 }
+
+TEMPLATE_TEST_CASE("leapfrog_two_pass gives leapfrog's bits, with damping, blocked freedoms and both turns", "[scene][integrator]",
+                   float, double) {
+  using T = TestType;
+  // boxes and spheres, random forces, torques, spins (both sides of the turn's series threshold)
+  // and orientations; one held, some with blocked freedoms, one at rest; damped. The two-pass
+  // leapfrog must reproduce the one-pass leapfrog bit for bit, step after step (a pose from a
+  // velocity not yet updated, or a rotation read after the turn, would differ at once).
+  test::Uniform u(25);
+  Particles<T> a;
+  const int n = 40;
+  for (int i = 0; i < n; ++i) {
+    const bool sphere = i % 4 == 0;
+    const Vec3<T> I = sphere ? Vec3<T>::Constant(T(2e-4)) : Vec3<T>(T(u(1, 3) * 1e-4), T(u(1, 3) * 1e-4), T(u(1, 3) * 1e-4));
+    a.add(Vec3<T>(T(u(-1, 1)), T(u(-1, 1)), T(u(-1, 1))), T(0.01), T(u(0.5, 2)), I);
+    a.orientation[std::size_t(i)] = Eigen::Quaternion<T>(Eigen::AngleAxis<T>(T(u(0, 3)), random_direction<T>(u)));
+    a.velocity[std::size_t(i)] = Vec3<T>(T(u(-1, 1)), T(u(-1, 1)), T(u(-1, 1)));
+    a.angular_velocity[std::size_t(i)] = T(i % 3 == 0 ? u(0.1, 1.5) : u(2.5, 6)) * random_direction<T>(u);
+  }
+  a.prescribe(1, Vec3<T>(T(0.1), 0, 0));
+  a.block(2, std::uint8_t(dof::along(0) | (dof::rx << 2)));
+  a.block(3, std::uint8_t(dof::rx << 1));
+  a.angular_velocity[5].setZero();
+  Particles<T> b = a;
+  const Particles<T> start = a;
+  const auto nw = Newton<T>::make(T(0.3), Vec3<T>(0, 0, T(-9.81)));
+  const T dt = T(1e-3);
+  for (int s = 0; s < 20; ++s) {
+    std::vector<Mat3<T>> rot(a.size());
+    for (std::size_t q = 0; q < a.size(); ++q) {
+      rot[q] = a.orientation[q].toRotationMatrix();
+      a.force[q] = b.force[q] = Vec3<T>(T(u(-5, 5)), T(u(-5, 5)), T(u(-5, 5)));
+      a.torque[q] = b.torque[q] = Vec3<T>(T(u(-1, 1)), T(u(-1, 1)), T(u(-1, 1))) * T(1e-3);
+    }
+    leapfrog(a, nw, dt, rot);
+    leapfrog_two_pass(b, nw, dt, rot);
+    for (std::size_t q = 0; q < a.size(); ++q) {
+      INFO("step " << s << ", particle " << q);
+      REQUIRE(a.velocity[q] == b.velocity[q]);
+      REQUIRE(a.angular_velocity[q] == b.angular_velocity[q]);
+      REQUIRE(a.position[q] == b.position[q]);
+      REQUIRE(a.orientation[q].coeffs() == b.orientation[q].coeffs());
+    }
+  }
+  // the scene moved: the check compared states that changed, turns by the series and by AngleAxis
+  // included; the held particle kept its spin, the blocked freedoms their velocities
+  for (const std::size_t q : {std::size_t(0), std::size_t(4), std::size_t(6)}) CHECK(a.orientation[q].coeffs() != start.orientation[q].coeffs());
+  CHECK(a.angular_velocity[1] == start.angular_velocity[1]);
+  CHECK(a.velocity[2][0] == start.velocity[2][0]);
+  CHECK(a.angular_velocity[2][2] == start.angular_velocity[2][2]);
+}
