@@ -5,6 +5,7 @@
 #include <icefrac/hydro/buoyancy_drag.hpp>
 
 #include <array>
+#include <bit>
 #include <limits>
 #include <string>
 
@@ -232,4 +233,46 @@ TEMPLATE_TEST_CASE("prepare refuses a non-positive or non-finite height, a negat
   // zero volume and footprint are a column that weighs and drags nothing
   CHECK_NOTHROW(water.prepare(T(1), T(0), T(0)));
   CHECK(water.prepare(T(1), T(0), T(0)).total(T(-0.5), T(2)) == T(0));
+}
+
+TEMPLATE_TEST_CASE("total() over an array of columns is total() per column bit for bit, NaN included", "[hydro][prepared]",
+                   float, double) {
+  using T = TestType;
+  // 8 columns (a block's corners: the SIMD lanes) and 3 (not a multiple of the lanes: one by one),
+  // over the three regimes, signed zero speeds, the regimes' edges and a NaN depth or speed: each
+  // coefficient must be the scalar total()'s bits (a NaN stays NaN: the caller checks the body once).
+  const BuoyancyDrag<T> water{T(rho_w), T(rho_r), T(1.05), T(9.81), T(0.37)};
+  const PreparedColumn<T> c = water.prepare(T(Lz / 2), T(Lx * Ly * Lz / 8), T(Lx * Ly / 8));
+  const T h = c.height, nan = std::numeric_limits<T>::quiet_NaN();
+  test::Uniform uniform(7);
+  const auto u = [&](double lo, double hi) { return T(uniform(lo, hi)); };
+  const auto same = [](T a, T b) { return std::isnan(a) ? std::isnan(b) : std::bit_cast<std::array<unsigned char, sizeof(T)>>(a) == std::bit_cast<std::array<unsigned char, sizeof(T)>>(b); };
+  int dry = 0, partly = 0, under = 0, nans = 0;
+  for (int round = 0; round < 200; ++round) {
+    Eigen::Array<T, 8, 1> z, vz;
+    for (int i = 0; i < 8; ++i) {
+      z[i] = water.waterline() + u(-1.5, 0.5) * h;
+      vz[i] = i == 0 ? T(0) : (i == 1 ? -T(0) : u(-3, 3));
+    }
+    if (round % 10 == 0) z[round / 10 % 8] = round % 20 == 0 ? water.waterline() : water.waterline() - h;
+    if (round % 50 == 7) z[3] = nan;
+    if (round % 50 == 9) vz[5] = nan;
+    const Eigen::Array<T, 8, 1> t = c.total(z, vz);
+    const Eigen::Array<T, 3, 1> t3 = c.total(Eigen::Array<T, 3, 1>(z.template head<3>()), Eigen::Array<T, 3, 1>(vz.template head<3>()));
+    for (int i = 0; i < 8; ++i) {
+      INFO("z_bottom " << z[i] << " vz " << vz[i]);
+      const T ref = c.total(z[i], vz[i]);
+      REQUIRE(same(t[i], ref));
+      if (i < 3) REQUIRE(same(t3[i], ref));
+      const T f = (c.waterline - z[i]) / h;
+      nans += std::isnan(ref);
+      dry += f <= T(0);
+      partly += f > T(0) && f < T(1);
+      under += f >= T(1);
+    }
+  }
+  CHECK(nans > 4); // the 4 NaN depths, and the NaN speeds of wetted columns (a dry one drags nothing)
+  CHECK(dry > 200);
+  CHECK(partly > 200);
+  CHECK(under > 200);
 }

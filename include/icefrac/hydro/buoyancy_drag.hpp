@@ -12,6 +12,7 @@
 // element's height below it, a bottom-face node the lower half above it, so that the 8 nodes
 // together carry exactly the buoyancy of the element. Drag acts once the part touches the water
 // (its bottom face is wetted), with C_D = 1.05, the drag coefficient of a cube (seed 001).
+#include "icefrac/core/lanes.hpp"
 #include "icefrac/core/range.hpp"
 #include "icefrac/core/status.hpp"
 #include "icefrac/core/tensor.hpp"
@@ -45,14 +46,31 @@ template <class T> struct PreparedColumn {
     const T submerged = f < T(0) ? T(0) : (f > T(1) ? T(1) : f);
     return (buoyancy * submerged + (submerged > T(0) ? drag * std::abs(vz) * vz : T(0))) + gravity;
   }
-  /// total() for the columns in the coefficients of an Eigen array (a body's 8 corners at once,
-  /// in SIMD where the machine has it), with the same operations.
+  /// total() for the columns in the coefficients of an Eigen array (a body's 8 corners at once),
+  /// with the same operations, in the machine's SIMD lanes where W is a multiple of their number:
+  /// the clamp and the wetted test as lane masks, not branches (Eigen's select() runs lane by
+  /// lane), so the same bits, NaN included.
   template <int W>
   Eigen::Array<T, W, 1> total(const Eigen::Array<T, W, 1>& z_bottom, const Eigen::Array<T, W, 1>& vz) const noexcept {
-    using V = Eigen::Array<T, W, 1>;
-    const V f = (waterline - z_bottom) / height;
-    const V submerged = (f < T(0)).select(V::Zero(), (f > T(1)).select(V::Ones(), f));
-    return (buoyancy * submerged + (submerged > T(0)).select(drag * vz.abs() * vz, V::Zero())) + gravity;
+    using S = stdx::native_simd<T>;
+    constexpr int L = int(S::size());
+    Eigen::Array<T, W, 1> r;
+    if constexpr (W % L == 0) {
+      for (int i = 0; i < W; i += L) {
+        const S z(z_bottom.data() + i, stdx::element_aligned), v(vz.data() + i, stdx::element_aligned);
+        const S f = (S(waterline) - z) / S(height);
+        S submerged = f; // f < 0 ? 0 : (f > 1 ? 1 : f)
+        stdx::where(f < S(T(0)), submerged) = S(T(0));
+        stdx::where(f > S(T(1)), submerged) = S(T(1));
+        S wet = S(drag) * stdx::abs(v) * v;
+        stdx::where(!(submerged > S(T(0))), wet) = S(T(0));
+        const S t = (S(buoyancy) * submerged + wet) + S(gravity);
+        t.copy_to(r.data() + i, stdx::element_aligned);
+      }
+    } else {
+      for (int i = 0; i < W; ++i) r[i] = total(z_bottom[i], vz[i]);
+    }
+    return r;
   }
 };
 
