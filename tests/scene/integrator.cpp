@@ -328,3 +328,61 @@ TEMPLATE_TEST_CASE("leapfrog_two_pass gives leapfrog's bits, with damping, block
   CHECK(a.velocity[2][0] == start.velocity[2][0]);
   CHECK(a.angular_velocity[2][2] == start.angular_velocity[2][2]);
 }
+
+TEMPLATE_TEST_CASE("leapfrog_two_pass with reciprocals: leapfrog's bits for exact ones, within an ulp of the quotient for others",
+                   "[scene][integrator]", float, double) {
+  using T = TestType;
+  // masses and moments powers of two (their reciprocals exact, so F (1/m) = F / m): the same bits
+  // as leapfrog, step after step, which checks that each particle reads its own 1/m and 1/I_k;
+  // then general ones, one step from the same state: a = F (1/m) rounds twice, F / m once, so the
+  // velocity change dt a differs by at most 2 eps of |dt a| (plus the sum's rounding, eps |v|)
+  for (const bool exact : {true, false}) {
+    INFO((exact ? "powers of two" : "general masses"));
+    test::Uniform u(exact ? 3 : 4);
+    const auto pow2 = [&](int lo, int hi) { return T(std::ldexp(1.0, lo + int(u() * (hi - lo + 1)))); };
+    Particles<T> a;
+    std::vector<T> inv_mass;
+    std::vector<Vec3<T>> inv_inertia;
+    for (int i = 0; i < 24; ++i) {
+      const Vec3<T> I = exact ? (i % 4 == 0 ? Vec3<T>::Constant(pow2(-12, -10)) : Vec3<T>(pow2(-13, -10), pow2(-13, -10), pow2(-13, -10)))
+                              : Vec3<T>(T(u(1, 3) * 1e-4), T(u(1, 3) * 1e-4), T(u(1, 3) * 1e-4));
+      a.add(Vec3<T>(T(u(-1, 1)), T(u(-1, 1)), T(u(-1, 1))), T(0.01), exact ? pow2(-1, 2) : T(u(0.5, 2)), I);
+      a.orientation.back() = Eigen::Quaternion<T>(Eigen::AngleAxis<T>(T(u(0, 3)), random_direction<T>(u)));
+      a.velocity.back() = Vec3<T>(T(u(-1, 1)), T(u(-1, 1)), T(u(-1, 1)));
+      a.angular_velocity.back() = T(u(0.5, 5)) * random_direction<T>(u);
+      inv_mass.push_back(T(1) / a.mass.back());
+      inv_inertia.push_back(a.inertia.back().cwiseInverse());
+    }
+    a.block(2, std::uint8_t(dof::along(1) | (dof::rx << 0)));
+    Particles<T> b = a;
+    const auto nw = Newton<T>::make(T(0.2), Vec3<T>(0, 0, T(-9.81)));
+    const T dt = T(1e-3);
+    for (int s = 0; s < (exact ? 20 : 1); ++s) {
+      std::vector<Mat3<T>> rot(a.size());
+      for (std::size_t q = 0; q < a.size(); ++q) {
+        rot[q] = a.orientation[q].toRotationMatrix();
+        a.force[q] = b.force[q] = Vec3<T>(T(u(-5, 5)), T(u(-5, 5)), T(u(-5, 5)));
+        a.torque[q] = b.torque[q] = Vec3<T>(T(u(-1, 1)), T(u(-1, 1)), T(u(-1, 1))) * T(1e-3);
+      }
+      const Particles<T> before = a;
+      leapfrog(a, nw, dt, rot);
+      leapfrog_two_pass(b, nw, dt, rot, inv_mass, inv_inertia);
+      for (std::size_t q = 0; q < a.size(); ++q) {
+        INFO("step " << s << ", particle " << q);
+        if (exact) {
+          REQUIRE(a.velocity[q] == b.velocity[q]);
+          REQUIRE(a.angular_velocity[q] == b.angular_velocity[q]);
+          REQUIRE(a.position[q] == b.position[q]);
+          REQUIRE(a.orientation[q].coeffs() == b.orientation[q].coeffs());
+        } else
+          for (int k = 0; k < 3; ++k) {
+            const T dv = std::abs(a.velocity[q][k] - before.velocity[q][k]), dw = std::abs(a.angular_velocity[q][k] - before.angular_velocity[q][k]);
+            CHECK(std::abs(a.velocity[q][k] - b.velocity[q][k]) <= T(2) * eps<T> * dv + eps<T> * std::abs(a.velocity[q][k]));
+            // the Euler path's R (M_b / I) sums 3 products, each within 2 eps: 6 eps of the largest term, bounded by |dw| + ...
+            CHECK(std::abs(a.angular_velocity[q][k] - b.angular_velocity[q][k]) <=
+                  T(8) * eps<T> * (dw + dt * before.torque[q].norm() / a.inertia[q].minCoeff()) + eps<T> * std::abs(a.angular_velocity[q][k]));
+          }
+      }
+    }
+  }
+}
