@@ -23,8 +23,6 @@ template <class T> void Rubble<T>::build() {
     const std::size_t q = p_.add(b.centre, b.contact_radius, opt_.mass_scaling * m, opt_.mass_scaling * I);
     mass_phys_.push_back(m);
     inertia_phys_.push_back(I);
-    inv_mass_.push_back(T(1) / p_.mass[q]); // the leapfrog multiplies by these
-    inv_inertia_.push_back(p_.inertia[q].cwiseInverse());
     // each corner node carries an eighth of the block: volume h_x h_y h_z, footprint h_x h_y / 2
     // (hex_node's L_ex L_ey L_ez / 8, L_ex L_ey / 8) over half the height
     columns_.push_back(hydro_.prepare(b.half[2], b.half.prod(), b.half[0] * b.half[1] / T(2)));

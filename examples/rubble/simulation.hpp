@@ -142,7 +142,7 @@ public:
     bond_forces();
     contact_forces();
     body_forces();
-    scene::leapfrog_two_pass(p_, newton_, dt_, rot_, inv_mass_, inv_inertia_);
+    scene::leapfrog_two_pass(p_, newton_, dt_, rot_);
     ++steps_;
     time_ = dt_ * T(steps_);
     structure_y_ = -opt_.drift_speed * dt_ * T(steps_); // no accumulated rounding
@@ -251,8 +251,6 @@ private:
   scene::Particles<T> p_;
   std::vector<T> mass_phys_;
   std::vector<Vec3<T>> inertia_phys_;
-  std::vector<T> inv_mass_;           ///< 1 / the inertial (scaled) mass, for the leapfrog
-  std::vector<Vec3<T>> inv_inertia_;  ///< 1 / the inertial principal moments, for the leapfrog
   std::vector<PreparedColumn<T>> columns_; ///< each block's corner columns in the water
   std::vector<Mat3<T>> rot_; ///< each block's rotation matrix on this step (orientation fixed until the leapfrog)
   std::vector<BondLaw<T>> laws_;          ///< the distinct bond laws (without scatter: a handful)

@@ -69,20 +69,15 @@ template <class T> Eigen::Quaternion<T> renormalized(const Eigen::Quaternion<T>&
 } // namespace detail
 
 namespace detail {
-/// integrate()'s first half: particle q's velocities v(t + dt/2), w(t + dt/2). With `reciprocals`,
-/// the accelerations are F (1/m) and M_k (1/I_k) from inv_mass[q] and inv_inertia[q] instead of
-/// the quotients (no division on the chain; the last bits differ).
-template <class T, bool reciprocals = false>
+/// integrate()'s first half: particle q's velocities v(t + dt/2), w(t + dt/2).
+template <class T>
 [[gnu::always_inline]] inline void update_velocities(Particles<T>& p, const Newton<T>& nw, T dt, std::size_t q,
-                                                     const Mat3<T>* rotation, const T* inv_mass = nullptr,
-                                                     const Vec3<T>* inv_inertia = nullptr) noexcept {
+                                                     const Mat3<T>* rotation) noexcept {
   Vec3<T>& v = p.velocity[q];
   Vec3<T>& w = p.angular_velocity[q];
   const std::uint8_t blocked = p.blocked[q];
   if (blocked != dof::all) {
-    Vec3<T> a;
-    if constexpr (reciprocals) a = p.force[q] * inv_mass[q] + nw.gravity;
-    else a = p.force[q] / p.mass[q] + nw.gravity;
+    Vec3<T> a = p.force[q] / p.mass[q] + nw.gravity;
     const T less = T(1) - nw.damping, more = T(1) + nw.damping; // 1 - d sign(a v) for sign +1, -1
     if (nw.damping > T(0))
       for (int k = 0; k < 3; ++k) a[k] *= detail::damping_factor(a[k] * (v[k] + T(0.5) * dt * a[k]), less, more);
@@ -91,14 +86,12 @@ template <class T, bool reciprocals = false>
     const Vec3<T>& I = p.inertia[q];
     Vec3<T> alpha;
     if (I[0] == I[1] && I[1] == I[2]) {
-      if constexpr (reciprocals) alpha = p.torque[q] * inv_inertia[q][0]; // sphere: the gyroscopic term of eq 4 vanishes
-      else alpha = p.torque[q] / I[0];
+      alpha = p.torque[q] / I[0]; // sphere: the gyroscopic term of eq 4 vanishes
     } else {                      // body frame, explicit Euler equations (seed 002 eq 4)
       const Mat3<T> R = rotation ? *rotation : p.orientation[q].toRotationMatrix();
       const Vec3<T> wb = R.transpose() * w;
       const Vec3<T> mb = R.transpose() * p.torque[q] - wb.cross(I.cwiseProduct(wb));
-      if constexpr (reciprocals) alpha = R * mb.cwiseProduct(inv_inertia[q]);
-      else alpha = R * mb.cwiseQuotient(I);
+      alpha = R * mb.cwiseQuotient(I);
     }
     if (nw.damping > T(0))
       for (int k = 0; k < 3; ++k) alpha[k] *= detail::damping_factor(alpha[k] * (w[k] + T(0.5) * dt * alpha[k]), less, more);
@@ -159,19 +152,6 @@ template <class T>
 void leapfrog_two_pass(Particles<T>& p, const Newton<T>& nw, T dt, const std::vector<Mat3<T>>& rotations) {
   parallel_for(std::ptrdiff_t(p.size()), [&](std::ptrdiff_t q) {
     detail::update_velocities(p, nw, dt, std::size_t(q), &rotations[std::size_t(q)]);
-  });
-  parallel_for(std::ptrdiff_t(p.size()), [&](std::ptrdiff_t q) { detail::update_pose(p, nw, dt, std::size_t(q)); });
-}
-
-/// leapfrog_two_pass() with each particle's 1/m and 1/I_k given (inv_mass[q], inv_inertia[q], kept
-/// by the driver with the masses): multiplications instead of the 4 divisions a particle, the
-/// accelerations within an ulp of the quotients.
-template <class T>
-void leapfrog_two_pass(Particles<T>& p, const Newton<T>& nw, T dt, const std::vector<Mat3<T>>& rotations,
-                       const std::vector<T>& inv_mass, const std::vector<Vec3<T>>& inv_inertia) {
-  parallel_for(std::ptrdiff_t(p.size()), [&](std::ptrdiff_t q) {
-    detail::update_velocities<T, true>(p, nw, dt, std::size_t(q), &rotations[std::size_t(q)], inv_mass.data(),
-                                       inv_inertia.data());
   });
   parallel_for(std::ptrdiff_t(p.size()), [&](std::ptrdiff_t q) { detail::update_pose(p, nw, dt, std::size_t(q)); });
 }
