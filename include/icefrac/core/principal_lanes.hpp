@@ -8,6 +8,7 @@
 // sums' order is Eigen's with 16-byte vectors (SSE2, the release build); for other vector
 // widths it is not known here and no lane is resolved (principal_lanes_exact).
 #include "icefrac/core/invariants.hpp"
+#include "icefrac/core/lanes.hpp"
 
 #include <experimental/simd>
 
@@ -25,12 +26,6 @@ inline constexpr bool principal_lanes_exact = true;
 inline constexpr bool principal_lanes_exact = false;
 #endif
 
-/// x0 + x1 + x2 as Eigen sums a 3-vector (dot, squaredNorm, sum): one packet of 2 doubles and
-/// the last term; floats (4 to a packet) from the right.
-template <class E, class V> [[gnu::always_inline]] inline V eigen_sum3(const V& x0, const V& x1, const V& x2) noexcept {
-  if constexpr (sizeof(E) == 8) return (x0 + x1) + x2;
-  else return x0 + (x1 + x2);
-}
 /// Row `row` of a 3x3 product (matrix times vector or matrix): rows 0 and 1 of a double
 /// product are one packet accumulated term by term, row 2 is a reduction from the right.
 template <class E, class V> [[gnu::always_inline]] inline V eigen_row3(int row, const V& x0, const V& x1, const V& x2) noexcept {
@@ -63,25 +58,19 @@ template <class V>
 [[gnu::always_inline]] inline typename V::mask_type null_direction_lanes(const V (&A)[3][3], const V& lam, V (&v)[3]) noexcept {
   using T = typename V::value_type;
   using Mask = typename V::mask_type;
-  auto sum3 = [](const V& x0, const V& x1, const V& x2) { return eigen_sum3<T>(x0, x1, x2); };
-  auto sel = [](const Mask& c, const V& a, const V& b) {
-    V r = b;
-    stdx::where(c, r) = a;
-    return r;
-  };
   const V M[3][3] = {{A[0][0] - lam, A[0][1], A[0][2]}, {A[1][0], A[1][1] - lam, A[1][2]}, {A[2][0], A[2][1], A[2][2] - lam}};
   V c01[3], c02[3], c12[3];
   cross_lanes(M[0], M[1], c01);
   cross_lanes(M[0], M[2], c02);
   cross_lanes(M[1], M[2], c12);
-  const V n01 = sum3(c01[0] * c01[0], c01[1] * c01[1], c01[2] * c01[2]);
-  const V n02 = sum3(c02[0] * c02[0], c02[1] * c02[1], c02[2] * c02[2]);
-  const V n12 = sum3(c12[0] * c12[0], c12[1] * c12[1], c12[2] * c12[2]);
+  const V n01 = icefrac::sum3<T>(c01[0] * c01[0], c01[1] * c01[1], c01[2] * c01[2]);
+  const V n02 = icefrac::sum3<T>(c02[0] * c02[0], c02[1] * c02[1], c02[2] * c02[2]);
+  const V n12 = icefrac::sum3<T>(c12[0] * c12[0], c12[1] * c12[1], c12[2] * c12[2]);
   const Mask take01 = n01 >= n02 && n01 >= n12, take02 = !(n01 >= n02) && n02 >= n12;
-  const V n = sel(take01, n01, sel(take02, n02, n12));
+  const V n = icefrac::select(take01, n01, icefrac::select(take02, n02, n12));
   const Mask positive = n > V(T(0));
-  const V root = stdx::sqrt(sel(positive, n, V(T(1))));
-  for (int i = 0; i < 3; ++i) v[i] = sel(take01, c01[i], sel(take02, c02[i], c12[i])) / root;
+  const V root = stdx::sqrt(icefrac::select(positive, n, V(T(1))));
+  for (int i = 0; i < 3; ++i) v[i] = icefrac::select(take01, c01[i], icefrac::select(take02, c02[i], c12[i])) / root;
   return positive;
 }
 
@@ -93,14 +82,8 @@ typename V::mask_type near_corner_lanes(const V (&s)[6], const V& scale, const V
                                         const TrigRoots<V, typename V::value_type>& roots, PrincipalLanes<V>& out) noexcept {
   using T = typename V::value_type;
   using Mask = typename V::mask_type;
-  auto sum3 = [](const V& x0, const V& x1, const V& x2) { return eigen_sum3<T>(x0, x1, x2); };
-  auto sel = [](const Mask& c, const V& a, const V& b) {
-    V r = b;
-    stdx::where(c, r) = a;
-    return r;
-  };
   Mask ok(true);
-  const V lam_iso = sel(iso_min, -roots.mu, roots.mu);
+  const V lam_iso = icefrac::select(iso_min, -roots.mu, roots.mu);
 
   const V r2 = V(inv_sqrt2<T>);
   const V A[3][3] = {{s[0], r2 * s[5], r2 * s[4]}, {r2 * s[5], s[1], r2 * s[3]}, {r2 * s[4], r2 * s[3], s[2]}};
@@ -109,15 +92,15 @@ typename V::mask_type near_corner_lanes(const V (&s)[6], const V& scale, const V
   // the axis least aligned with v, as a unit vector
   const V a0 = stdx::abs(v[0]), a1 = stdx::abs(v[1]), a2 = stdx::abs(v[2]);
   const Mask k1 = a1 < a0;
-  const Mask k2 = a2 < sel(k1, a1, a0);
+  const Mask k2 = a2 < icefrac::select(k1, a1, a0);
   const V zero(T(0)), one(T(1));
-  const V e[3] = {sel(!k1 && !k2, one, zero), sel(k1 && !k2, one, zero), sel(k2, one, zero)};
+  const V e[3] = {icefrac::select(!k1 && !k2, one, zero), icefrac::select(k1 && !k2, one, zero), icefrac::select(k2, one, zero)};
   V u[3], w[3];
   cross_lanes(v, e, u);
   {
-    const V z = sum3(u[0] * u[0], u[1] * u[1], u[2] * u[2]);
+    const V z = icefrac::sum3<T>(u[0] * u[0], u[1] * u[1], u[2] * u[2]);
     ok = ok && z > V(T(0));
-    const V root = stdx::sqrt(sel(z > V(T(0)), z, V(T(1))));
+    const V root = stdx::sqrt(icefrac::select(z > V(T(0)), z, V(T(1))));
     for (int i = 0; i < 3; ++i) u[i] = u[i] / root;
   }
   cross_lanes(v, u, w);
@@ -126,16 +109,16 @@ typename V::mask_type near_corner_lanes(const V (&s)[6], const V& scale, const V
     Au[i] = eigen_row3<T>(i, A[i][0] * u[0], A[i][1] * u[1], A[i][2] * u[2]);
     Aw[i] = eigen_row3<T>(i, A[i][0] * w[0], A[i][1] * w[1], A[i][2] * w[2]);
   }
-  const V b00 = sum3(u[0] * Au[0], u[1] * Au[1], u[2] * Au[2]);
-  const V b11 = sum3(w[0] * Aw[0], w[1] * Aw[1], w[2] * Aw[2]);
-  const V b01 = sum3(u[0] * Aw[0], u[1] * Aw[1], u[2] * Aw[2]);
+  const V b00 = icefrac::sum3<T>(u[0] * Au[0], u[1] * Au[1], u[2] * Au[2]);
+  const V b11 = icefrac::sum3<T>(w[0] * Aw[0], w[1] * Aw[1], w[2] * Aw[2]);
+  const V b01 = icefrac::sum3<T>(u[0] * Aw[0], u[1] * Aw[1], u[2] * Aw[2]);
   const V mean = (b00 + b11) / V(T(2)), hd = (b00 - b11) / V(T(2));
   // principal() rescales a pair below sqrt(min): such lanes are not resolved here
   ok = ok && stdx::max(stdx::abs(hd), stdx::abs(b01)) >= V(std::sqrt(std::numeric_limits<T>::min()));
   const V r = stdx::sqrt(hd * hd + b01 * b01);
   V val[3] = {mean + r, mean - r, lam_iso};
   const Mask hd_pos = hd >= V(T(0));
-  V cu = sel(hd_pos, hd + r, b01), cw = sel(hd_pos, b01, r - hd);
+  V cu = icefrac::select(hd_pos, hd + r, b01), cw = icefrac::select(hd_pos, b01, r - hd);
   const V len = stdx::sqrt(cu * cu + cw * cw);
   ok = ok && len > V(T(0));
   cu = cu / len;
@@ -149,14 +132,14 @@ typename V::mask_type near_corner_lanes(const V (&s)[6], const V& scale, const V
   { // the isolated value is sigma_1 where J3 > 0: rotate it to the front
     const Mask rot = !iso_min;
     const V t0 = val[0], t1 = val[1], t2 = val[2];
-    val[0] = sel(rot, t2, t0);
-    val[1] = sel(rot, t0, t1);
-    val[2] = sel(rot, t1, t2);
+    val[0] = icefrac::select(rot, t2, t0);
+    val[1] = icefrac::select(rot, t0, t1);
+    val[2] = icefrac::select(rot, t1, t2);
     for (int i = 0; i < 3; ++i) {
       const V x0 = d[i][0], x1 = d[i][1], x2 = d[i][2];
-      d[i][0] = sel(rot, x2, x0);
-      d[i][1] = sel(rot, x0, x1);
-      d[i][2] = sel(rot, x1, x2);
+      d[i][0] = icefrac::select(rot, x2, x0);
+      d[i][1] = icefrac::select(rot, x0, x1);
+      d[i][2] = icefrac::select(rot, x1, x2);
     }
   }
   auto swap_cols = [&](int a, int b) { // sort3_descending's swap where val[a] < val[b]
@@ -189,11 +172,6 @@ typename V::mask_type near_corner_lanes(const V (&s)[6], const V& scale, const V
 template <class V> typename V::mask_type principal_lanes(const V (&m)[6], PrincipalLanes<V>& out) noexcept {
   using T = typename V::value_type;
   using Mask = typename V::mask_type;
-  auto sel = [](const Mask& c, const V& a, const V& b) {
-    V r = b;
-    stdx::where(c, r) = a;
-    return r;
-  };
   const V p = (m[0] + m[1] + m[2]) / V(T(3));
   V s[6] = {m[0] - p, m[1] - p, m[2] - p, m[3], m[4], m[5]};
   V scale = stdx::abs(s[0]);
@@ -204,12 +182,12 @@ template <class V> typename V::mask_type principal_lanes(const V (&m)[6], Princi
   const V j2 = j2_of<V, T>(s), j3 = j3_of<V, T>(s);
   ok = ok && j2 > V(T(0));
   const Mask iso_min = j3 <= V(T(0));
-  const auto roots = trig_roots<V, T>(sel(j2 > V(T(0)), j2, V(T(1))), j3);
+  const auto roots = trig_roots<V, T>(icefrac::select(j2 > V(T(0)), j2, V(T(1))), j3);
   const Mask corner = !(roots.sin2a >= V(separated_pair<T>)); // where principal() deflates
   const V half_gap = roots.sq * stdx::sqrt(stdx::max(roots.sin2a, V(T(0))));
   const V half_mu = V(T(0.5)) * roots.mu;
-  const V val[3] = {sel(iso_min, half_mu + half_gap, roots.mu), sel(iso_min, half_mu - half_gap, half_gap - half_mu),
-                    sel(iso_min, -roots.mu, -half_mu - half_gap)};
+  const V val[3] = {icefrac::select(iso_min, half_mu + half_gap, roots.mu), icefrac::select(iso_min, half_mu - half_gap, half_gap - half_mu),
+                    icefrac::select(iso_min, -roots.mu, -half_mu - half_gap)};
 
   const V r2 = V(inv_sqrt2<T>);
   const V q = (s[0] + s[1] + s[2]) / V(T(3)); // the trace left in s, as principal() removes it
