@@ -136,14 +136,8 @@ template <class T> void leapfrog(Particles<T>& p, const Newton<T>& nw, T dt) {
   parallel_for(std::ptrdiff_t(p.size()), [&](std::ptrdiff_t q) { integrate(p, nw, dt, std::size_t(q)); });
 }
 
-/// leapfrog() with every particle's orientation given as a matrix (rotations[q]).
-template <class T> void leapfrog(Particles<T>& p, const Newton<T>& nw, T dt, const std::vector<Mat3<T>>& rotations) {
-  parallel_for(std::ptrdiff_t(p.size()), [&](std::ptrdiff_t q) {
-    integrate(p, nw, dt, std::size_t(q), &rotations[std::size_t(q)]);
-  });
-}
-
-/// leapfrog() with the given rotations in two passes over the particles, the velocities of all,
+/// leapfrog() with every particle's orientation given as a matrix (rotations[q]), in two passes
+/// over the particles, the velocities of all,
 /// then the positions and orientations of all: the same operations per particle as integrate(),
 /// so the same bits, but two short dependency chains per particle instead of one long one, so the
 /// processor overlaps more particles (a scene of many aspherical bodies: the rotation update waits

@@ -278,7 +278,7 @@ TEMPLATE_TEST_CASE("a torque-free body spinning about a principal axis stays uni
     }
 }
 
-TEMPLATE_TEST_CASE("leapfrog_two_pass gives leapfrog's bits, with damping, blocked freedoms and both turns", "[scene][integrator]",
+TEMPLATE_TEST_CASE("leapfrog_two_pass gives integrate()'s bits particle by particle, with damping, blocked freedoms and both turns", "[scene][integrator]",
                    float, double) {
   using T = TestType;
   // boxes and spheres, random forces, torques, spins (both sides of the turn's series threshold)
@@ -311,7 +311,7 @@ TEMPLATE_TEST_CASE("leapfrog_two_pass gives leapfrog's bits, with damping, block
       a.force[q] = b.force[q] = Vec3<T>(T(u(-5, 5)), T(u(-5, 5)), T(u(-5, 5)));
       a.torque[q] = b.torque[q] = Vec3<T>(T(u(-1, 1)), T(u(-1, 1)), T(u(-1, 1))) * T(1e-3);
     }
-    leapfrog(a, nw, dt, rot);
+    for (std::size_t q = 0; q < a.size(); ++q) integrate(a, nw, dt, q, &rot[q]); // one pass, particle by particle
     leapfrog_two_pass(b, nw, dt, rot);
     for (std::size_t q = 0; q < a.size(); ++q) {
       INFO("step " << s << ", particle " << q);
