@@ -19,12 +19,14 @@ template <class T> T I1(const Sym6<T>& m) noexcept { return trace(m); }
 namespace detail {
 // J2 and J3 of the Mandel components m[0..5], T a scalar or a SIMD vector of E (the lanes of
 // material/batch.hpp), with the same operations for both.
+// Products with 1/6 and 1/3 rather than quotients: a division's latency (13 cycles and more) would
+// sit on the chain every principal solve waits for, and the product costs at most one more rounding.
 template <class T, class E = T, class M> T j2_of(const M& m) noexcept {
   const T a = m[0] - m[1], b = m[1] - m[2], c = m[2] - m[0];
-  return (a * a + b * b + c * c) / T(E(6)) + (m[3] * m[3] + m[4] * m[4] + m[5] * m[5]) / T(E(2));
+  return (a * a + b * b + c * c) * T(E(1) / E(6)) + (m[3] * m[3] + m[4] * m[4] + m[5] * m[5]) / T(E(2));
 }
 template <class T, class E = T, class M> T j3_of(const M& m) noexcept {
-  const T p = (m[0] + m[1] + m[2]) / T(E(3)); // the deviator's normal part, as deviator()
+  const T p = (m[0] + m[1] + m[2]) * T(E(1) / E(3)); // the deviator's normal part
   const T s0 = m[0] - p, s1 = m[1] - p, s2 = m[2] - p;
   return s0 * s1 * s2 + m[3] * m[4] * m[5] * T(inv_sqrt2<E>) - (s0 * m[3] * m[3] + s1 * m[4] * m[4] + s2 * m[5] * m[5]) / T(E(2));
 }
@@ -59,7 +61,8 @@ namespace detail {
 /// traceless (|tr s| is near 3 max|s_ii| instead of a few eps of it), and then its normal part is
 /// rebuilt from differences, ((m0 - m1) + (m0 - m2)) / 3, which are exact for equal components.
 template <class T> [[gnu::always_inline]] inline Sym6<T> scaled_deviator(const Sym6<T>& m, T& scale) noexcept {
-  Sym6<T> s = deviator(m);
+  Sym6<T> s = m;
+  s.template head<3>().array() -= trace(m) * (T(1) / T(3)); // the mean by a product, as in j3_of
   scale = s.cwiseAbs().maxCoeff();
   if (std::abs(s[0] + s[1] + s[2]) > T(0.5) * scale) { // rare: off the hot path
     const T a = m[0] - m[1], b = m[1] - m[2], c = m[2] - m[0];
@@ -122,10 +125,11 @@ template <class T> [[gnu::always_inline]] inline void sort3_descending(Vec3<T>& 
 /// fixed, branch-free sequence, also across SIMD lanes (T a SIMD vector of E).
 template <class T, class E = T> T isolated_root(T x) noexcept {
   auto c = [](double v) { return T(E(v)); };
-  T y = c(0.8660260610588331) +
-        x * (c(0.16661885651503522) +
-             x * (c(-0.047525013932433864) +
-                  x * (c(0.02189962734514233) + x * (c(-0.008966451200155465) + x * c(0.0019473016104158958)))));
+  // Estrin's scheme: three independent pairs, then x^2 and x^4, a shorter chain than Horner's
+  const T x2 = x * x;
+  T y = (c(0.8660260610588331) + x * c(0.16661885651503522)) +
+        x2 * ((c(-0.047525013932433864) + x * c(0.02189962734514233)) +
+              x2 * (c(-0.008966451200155465) + x * c(0.0019473016104158958)));
   const T f = (c(4) * y * y - c(3)) * y - x, f1 = c(12) * y * y - c(3);
   if constexpr (sizeof(E) >= sizeof(double))
     y -= c(2) * f * f1 / (c(2) * f1 * f1 - f * c(24) * y);
@@ -151,7 +155,9 @@ template <class T, class E = T> struct TrigRoots {
 template <class T, class E = T> [[gnu::always_inline]] inline TrigRoots<T, E> trig_roots(const T& j2, const T& j3) noexcept {
   using std::abs, std::min, std::sqrt;
   const T sq = sqrt(j2);
-  const T x = min(T(E(1.5) * std::sqrt(E(3))) * abs(j3) / (j2 * sq), T(E(1))); // |sin 3 theta|
+  // |sin 3 theta| = c |J3| / J2^(3/2) as (c |J3| / J2^2) sqrt(J2): the division need not wait
+  // for the square root (J2 = O(1) after scaling: no overflow in J2^2)
+  const T x = min(T(E(1.5) * std::sqrt(E(3))) * abs(j3) / (j2 * j2) * sq, T(E(1)));
   const T y = isolated_root<T, E>(x);
   return {sq, T(E(2) / std::sqrt(E(3))) * sq * y, (T(E(1)) - y) * (T(E(1)) + y)};
 }
@@ -181,12 +187,12 @@ template <class T, bool with_directions>
   const Mat3<T> A = to_matrix(s);
   const Vec3<T> v = null_direction(A, lam_iso);
 
-  // an orthonormal basis (u, w) of the plane normal to v
-  int k = 0; // the axis least aligned with v
-  if (std::abs(v[1]) < std::abs(v[k])) k = 1;
-  if (std::abs(v[2]) < std::abs(v[k])) k = 2;
-  const Vec3<T> u = v.cross(Vec3<T>::Unit(k)).normalized();
-  const Vec3<T> w = v.cross(u);
+  // an orthonormal basis (u, w) of the plane normal to v, branch-free with one division and no
+  // square root (Duff et al., "Building an orthonormal basis, revisited", JCGT 2017)
+  const T sgn = std::copysign(T(1), v[2]);
+  const T inv = T(-1) / (sgn + v[2]), xy = v[0] * v[1] * inv;
+  const Vec3<T> u(T(1) + sgn * v[0] * v[0] * inv, sgn * xy, -sgn * v[0]);
+  const Vec3<T> w(xy, sgn + v[1] * v[1] * inv, -v[1]);
   const Vec3<T> Au = A * u, Aw = A * w;
   const T b00 = u.dot(Au), b11 = w.dot(Aw), b01 = u.dot(Aw);
   const T mean = (b00 + b11) / T(2), half_diff = (b00 - b11) / T(2);

@@ -89,21 +89,11 @@ typename V::mask_type near_corner_lanes(const V (&s)[6], const V& scale, const V
   const V A[3][3] = {{s[0], r2 * s[5], r2 * s[4]}, {r2 * s[5], s[1], r2 * s[3]}, {r2 * s[4], r2 * s[3], s[2]}};
   V v[3];
   ok = ok && null_direction_lanes(A, lam_iso, v);
-  // the axis least aligned with v, as a unit vector
-  const V a0 = stdx::abs(v[0]), a1 = stdx::abs(v[1]), a2 = stdx::abs(v[2]);
-  const Mask k1 = a1 < a0;
-  const Mask k2 = a2 < icefrac::select(k1, a1, a0);
-  const V zero(T(0)), one(T(1));
-  const V e[3] = {icefrac::select(!k1 && !k2, one, zero), icefrac::select(k1 && !k2, one, zero), icefrac::select(k2, one, zero)};
-  V u[3], w[3];
-  cross_lanes(v, e, u);
-  {
-    const V z = icefrac::sum3<T>(u[0] * u[0], u[1] * u[1], u[2] * u[2]);
-    ok = ok && z > V(T(0));
-    const V root = stdx::sqrt(icefrac::select(z > V(T(0)), z, V(T(1))));
-    for (int i = 0; i < 3; ++i) u[i] = u[i] / root;
-  }
-  cross_lanes(v, u, w);
+  // the orthonormal basis (u, w) of the plane normal to v that near_corner builds
+  const V sgn = stdx::copysign(V(T(1)), v[2]);
+  const V inv = V(T(-1)) / (sgn + v[2]), xy = v[0] * v[1] * inv;
+  const V u[3] = {V(T(1)) + sgn * v[0] * v[0] * inv, sgn * xy, -sgn * v[0]};
+  const V w[3] = {xy, sgn + v[1] * v[1] * inv, -v[1]};
   V Au[3], Aw[3];
   for (int i = 0; i < 3; ++i) {
     Au[i] = eigen_row3<T>(i, A[i][0] * u[0], A[i][1] * u[1], A[i][2] * u[2]);
@@ -168,17 +158,36 @@ typename V::mask_type near_corner_lanes(const V (&s)[6], const V& scale, const V
   return ok;
 }
 
+/// principal()'s scaled deviator in every lane (detail::scaled_deviator's main branch): s, its
+/// scale and the mean p that principal() adds back; the mask of the lanes where that branch
+/// holds (a traceless deviator whose scale is a normal number).
+template <class V> struct ScaledDeviatorLanes {
+  V s[6], scale, p;
+  typename V::mask_type main_branch;
+};
+template <class V> [[gnu::always_inline]] inline ScaledDeviatorLanes<V> scaled_deviator_lanes(const V (&m)[6]) noexcept {
+  using T = typename V::value_type;
+  ScaledDeviatorLanes<V> d;
+  const V sum = m[0] + m[1] + m[2];
+  d.p = sum / V(T(3));
+  const V mean = sum * V(T(1) / T(3)); // scaled_deviator's product
+  d.s[0] = m[0] - mean;
+  d.s[1] = m[1] - mean;
+  d.s[2] = m[2] - mean;
+  for (int k = 3; k < 6; ++k) d.s[k] = m[k];
+  d.scale = stdx::abs(d.s[0]);
+  for (int k = 1; k < 6; ++k) d.scale = stdx::max(d.scale, stdx::abs(d.s[k]));
+  d.main_branch = !(stdx::abs(d.s[0] + d.s[1] + d.s[2]) > V(T(0.5)) * d.scale) && d.scale >= V(std::numeric_limits<T>::min());
+  const V inv_scale = V(T(1)) / stdx::max(d.scale, V(std::numeric_limits<T>::min()));
+  for (int k = 0; k < 6; ++k) d.s[k] *= inv_scale;
+  return d;
+}
+
 /// principal(m) in every lane; the mask of the lanes that took its main branch.
 template <class V> typename V::mask_type principal_lanes(const V (&m)[6], PrincipalLanes<V>& out) noexcept {
   using T = typename V::value_type;
   using Mask = typename V::mask_type;
-  const V p = (m[0] + m[1] + m[2]) / V(T(3));
-  V s[6] = {m[0] - p, m[1] - p, m[2] - p, m[3], m[4], m[5]};
-  V scale = stdx::abs(s[0]);
-  for (int k = 1; k < 6; ++k) scale = stdx::max(scale, stdx::abs(s[k]));
-  Mask ok = !(stdx::abs(s[0] + s[1] + s[2]) > V(T(0.5)) * scale) && scale >= V(std::numeric_limits<T>::min());
-  const V inv_scale = V(T(1)) / stdx::max(scale, V(std::numeric_limits<T>::min()));
-  for (int k = 0; k < 6; ++k) s[k] *= inv_scale;
+  auto [s, scale, p, ok] = scaled_deviator_lanes(m);
   const V j2 = j2_of<V, T>(s), j3 = j3_of<V, T>(s);
   ok = ok && j2 > V(T(0));
   const Mask iso_min = j3 <= V(T(0));

@@ -158,14 +158,7 @@ template <class V, int N>
   using T = typename V::value_type;
   using Mask = typename V::mask_type;
   using P = BatchPlanes<V, N>;
-  const V p = (trial[0] + trial[1] + trial[2]) / V(T(3)); // trace / 3, as deviator()
-  V s[6] = {trial[0] - p, trial[1] - p, trial[2] - p, trial[3], trial[4], trial[5]};
-  V scale = stdx::abs(s[0]);
-  for (int k = 1; k < 6; ++k) scale = stdx::max(scale, stdx::abs(s[k]));
-  const Mask traceless = !(stdx::abs(s[0] + s[1] + s[2]) > V(T(0.5)) * scale);
-  const Mask scalable = scale >= V(std::numeric_limits<T>::min());
-  const V inv_scale = V(T(1)) / stdx::max(scale, V(std::numeric_limits<T>::min()));
-  for (int k = 0; k < 6; ++k) s[k] *= inv_scale;
+  const auto [s, scale, p, scaled] = scaled_deviator_lanes(trial);
   const V j2 = j2_of<V, T>(s);
   // the cone again, from the scaled J2 (tiny and hydrostatic lanes)
   const V bound = P::max_cone(planes.outer, planes.outer_count, mean, stdx::sqrt(j2) * scale);
@@ -185,7 +178,7 @@ template <class V, int N>
   V F = V(-std::numeric_limits<T>::infinity());
   for (int i = 0; i < N; ++i)
     F = stdx::max(F, planes.normal[i][0] * p0 + planes.normal[i][1] * p1 + planes.normal[i][2] * p2 - planes.offset[i]);
-  const Mask closed_form = has_dev && traceless && scalable && r.sin2a >= V(separated_pair<T>);
+  const Mask closed_form = has_dev && scaled && r.sin2a >= V(separated_pair<T>);
   decided = decided || (near && closed_form && F <= -tol);
   return decided;
 }
