@@ -30,8 +30,8 @@ template <class T> struct SmoothAloneSystem {
   T d;
 };
 
-/// J dx = rhs for SmoothAloneSystem by the scalar Schur complement of active_set_solve (det A kept out of A^-1), and
-/// its pivoted fallback when A is near singular or the complement is zero.
+/// J dx = rhs for SmoothAloneSystem by the scalar Schur complement of active_set_solve (det A
+/// kept out of A^-1), and its pivoted fallback when A is near singular or the complement is zero.
 template <class T> bool smooth_alone_solve(const SmoothAloneSystem<T>& J, Eigen::Matrix<T, 4, 1>& x) noexcept {
   const Mat3<T>& A = J.A;
   const Mat3<T> Ai = adjugate3(A);
@@ -61,8 +61,8 @@ template <class T> bool smooth_alone_solve(const SmoothAloneSystem<T>& J, Eigen:
 /// and Phi(f(sigma)) = eta mu/2G. True when it converged (sig and mu set): smooth_alone_newton's
 /// start, which its first test then accepts unless sigma left the zone.
 template <class Inelastic, class T>
-bool hyperbola_return(const SmoothHyperbola<T>& h, const Inelastic& inel, const Vec3<T>& trial, const Mat3<T>& De, T eta,
-                      T tol_f, Vec3<T>& sig, T& mu, int& iterations) noexcept {
+bool hyperbola_return(const SmoothHyperbola<T>& h, const Inelastic& inel, const Vec3<T>& trial, const Mat3<T>& De,
+                      T eta, T tol_f, Vec3<T>& sig, T& mu, int& iterations) noexcept {
   const T ls = De(0, 0) - De(0, 1);
   const Vec3<T> d1 = De * Vec3<T>::Constant(h.s_g / (T(3) * ls)), dl = De * h.l_g / ls;
   const T q_tr = h.l_g.dot(trial), e = h.l_g.dot(d1), c = h.l_g.dot(dl);
@@ -107,7 +107,8 @@ bool hyperbola_return(const SmoothHyperbola<T>& h, const Inelastic& inel, const 
 /// (for f0_last) and J if wanted; the test would only confirm what the model says.
 template <class Y, class Inelastic, class T>
 bool smooth_alone_newton(const Y& y, const Inelastic& inel, const Vec3<T>& trial, const Mat3<T>& De, T eta, T tol_f,
-                         bool want_J, Vec3<T>& sig, T& mu, T& f0_last, SmoothAloneSystem<T>& J, int& iterations) noexcept {
+                         bool want_J, Vec3<T>& sig, T& mu, T& f0_last, SmoothAloneSystem<T>& J,
+                         int& iterations) noexcept {
   using Vec4 = Eigen::Matrix<T, 4, 1>;
   const bool associated = yield_traits<Y>::associated(y);
   const T ls = De(0, 0) - De(0, 1);
