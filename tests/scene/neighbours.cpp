@@ -86,3 +86,44 @@ TEMPLATE_TEST_CASE("neighbour search gives the same pairs on 1 and 2 threads", "
   CHECK(one == two);
   CHECK(!one.empty());
 }
+
+TEMPLATE_TEST_CASE("two grids for radii far apart find exactly the brute-force pairs", "[scene][neighbours]", float, double) {
+  using T = TestType;
+  std::mt19937_64 rng(14);
+  std::uniform_real_distribution<double> u(0, 1);
+  // a rubble field in small: a sheet of fine cubes in layers, coarse ones around and beside it
+  // (some beyond the fine sheet's extent, some far off), and a few fine ones lifted out of it
+  std::vector<Vec3<T>> x;
+  std::vector<T> r;
+  const T b = T(0.2);
+  for (int iy = 0; iy < 30; ++iy)
+    for (int ix = 0; ix < 20; ++ix)
+      for (int iz = 0; iz < 3; ++iz) {
+        const Vec3<T> jitter(T(0.01 * (u(rng) - 0.5)), T(0.01 * (u(rng) - 0.5)), T(0.01 * (u(rng) - 0.5)));
+        x.push_back(Vec3<T>(T(ix) * b, T(iy) * b, T(iz) * T(0.15)) + jitter);
+        r.push_back(T(0.095) + T(0.01 * u(rng))); // 0.2 apart in plan: touching or nearly
+      }
+  for (int k = 0; k < 60; ++k) { // coarse: radius 0.8, in a ring around the sheet and inside it
+    x.emplace_back(T(-3 + 10 * u(rng)), T(-3 + 12 * u(rng)), T(0.15));
+    r.push_back(T(0.8));
+  }
+  x.emplace_back(T(100), T(100), T(0)); // far from everything
+  r.push_back(T(0.8));
+  for (int k = 0; k < 10; ++k) { // piled up above the sheet
+    x.emplace_back(T(4 * u(rng)), T(6 * u(rng)), T(0.6 + 0.5 * u(rng)));
+    r.push_back(T(0.075));
+  }
+  for (const T margin : {T(0), T(0.02)}) {
+    NeighbourSearch<T> search;
+    const std::vector<Pair> fast = search.find(x, r, T(1), margin);
+    CHECK(search.split());
+    const auto slow = brute_force(x, r, T(1), margin, static_cast<const PeriodicBox<T>*>(nullptr));
+    const auto coarse = std::count_if(slow.begin(), slow.end(), [&](const Pair& p) { return r[std::size_t(p.i)] > T(0.5) || r[std::size_t(p.j)] > T(0.5); });
+    REQUIRE(coarse > 100); // pairs across the two grids and within the coarse one
+    REQUIRE(slow.size() > std::size_t(coarse) + 1000); // and within the fine one
+    CHECK(fast == slow);
+    set_threads(2);
+    CHECK(search.find(x, r, T(1), margin) == slow);
+    set_threads(1);
+  }
+}
