@@ -58,8 +58,9 @@ template <class T> void Rubble<T>::contact_forces() {
 }
 
 template <class T> bool Rubble<T>::moved_beyond_margin() const noexcept {
-  T worst = 0;
-  for (std::size_t q = 0; q < p_.size(); ++q) worst = std::max(worst, (p_.position[q] - searched_at_[q]).squaredNorm());
+  const T worst = scene::parallel_max<T>(std::ptrdiff_t(p_.size()), [&](std::ptrdiff_t q) {
+    return (p_.position[std::size_t(q)] - searched_at_[std::size_t(q)]).squaredNorm();
+  });
   return T(4) * worst > margin_ * margin_;
 }
 

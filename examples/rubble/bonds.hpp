@@ -4,6 +4,8 @@
 // a bond is deleted when intfail of its points have failed or a block it holds is crushed through.
 #include "simulation.hpp"
 
+#include <atomic>
+
 // The lane pass inlined whole (its helpers are lambdas); with GCC on the baseline x86-64 also
 // as an AVX2 clone that the loader picks where the processor has it: the same IEEE operations in
 // VEX form (no FMA: the same bits), with fewer register copies (clang cannot clone a flattened
@@ -195,6 +197,9 @@ ICEFRAC_RUBBLE_LANES unsigned Rubble<T>::bond_lanes(std::size_t k0, std::size_t 
 template <class T> void Rubble<T>::bond_forces() {
   // with the lane pass a bond comes here only when points_at_once would refuse it as well
   const bool grouped = opt_.bond_lanes && !opt_.work_book && !lane_laws_.empty();
+  // whether any bond dissipated or crushed on this step: the lane pass never does, and the sums
+  // below add only zeros without one (x + 0 == x for the sums' x >= +0), so they are skipped
+  std::atomic<bool> books{false};
   const auto one = [&](std::size_t, const scene::Pair& pr, BondState<T>& s) {
     scene::PairForce<T> out;
     const BondGeometry<T>& g = geometry_[std::size_t(s.face)];
@@ -270,6 +275,7 @@ template <class T> void Rubble<T>::bond_forces() {
       total = (F0 + F1) + (F2 + F3);
       fu = (F2 + F3) - (F0 + F1);
       fv = (F1 + F3) - (F0 + F2);
+      if (s.dissipated != T(0) || s.crushed != T(0)) books.store(true, std::memory_order_relaxed);
     }
     out.force = total;
     out.point = (p_.position[i] + ci + p_.position[j] + cj) / T(2);
@@ -283,15 +289,17 @@ template <class T> void Rubble<T>::bond_forces() {
         p_, [&](std::size_t k0, std::size_t n, BondRecord* out) { return bond_lanes(k0, n, out); }, one);
   else
     bonds_.compute(p_, one);
-  T dsum = 0, wsum = 0, csum = 0;
-  for (std::size_t k = 0; k < bonds_.size(); ++k) {
-    dsum += bonds_.state[k].dissipated;
-    if (opt_.work_book) wsum += bonds_.state[k].work;
-    csum += bonds_.state[k].crushed;
+  if (books.load(std::memory_order_relaxed) || opt_.work_book) {
+    T dsum = 0, wsum = 0, csum = 0;
+    for (std::size_t k = 0; k < bonds_.size(); ++k) {
+      dsum += bonds_.state[k].dissipated;
+      if (opt_.work_book) wsum += bonds_.state[k].work;
+      csum += bonds_.state[k].crushed;
+    }
+    bond_dissipated_ += dsum;
+    bond_work_ += wsum;
+    crush_dissipated_ += csum;
   }
-  bond_dissipated_ += dsum;
-  bond_work_ += wsum;
-  crush_dissipated_ += csum;
   bonds_.apply(p_);
 }
 

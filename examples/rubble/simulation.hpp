@@ -48,6 +48,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <optional>
 #include <random>
 #include <vector>
@@ -147,9 +148,12 @@ public:
     time_ = dt_ * T(steps_);
     structure_y_ = -opt_.drift_speed * dt_ * T(steps_); // no accumulated rounding
     ended_.clear();
-    for (std::size_t k = 0; k < bonds_.size(); ++k)
-      if (!bonds_.alive[k]) ended_.push_back(bonds_.pair[k]);
-    bonds_.compact();
+    // most steps end no bond: one scan for a 0 instead of a pass over every bond (serial, so it counts twice on 2 threads)
+    if (!bonds_.alive.empty() && std::memchr(bonds_.alive.data(), 0, bonds_.alive.size())) {
+      for (std::size_t k = 0; k < bonds_.size(); ++k)
+        if (!bonds_.alive[k]) ended_.push_back(bonds_.pair[k]);
+      bonds_.compact();
+    }
     if (bonded_dirty_ || moved_beyond_margin()) search();
     else if (!ended_.empty()) admit(ended_);
   }

@@ -117,8 +117,9 @@ template <class T>
 template <class Pairs, class States, class Normals, class Alive>
 bool compact_alive(Pairs& pair, States& state, Normals& normal, Alive& alive) {
   const std::size_t n = alive.size();
-  std::size_t w = 0;
-  for (std::size_t k = 0; k < n; ++k) {
+  // the first ended one: before it nothing moves (most calls find none)
+  std::size_t w = std::size_t(std::find(alive.begin(), alive.end(), 0) - alive.begin());
+  for (std::size_t k = w; k < n; ++k) {
     if (!alive[k]) continue;
     if (w != k) {
       pair[w] = pair[k];

@@ -2,6 +2,7 @@
 // OpenMP loops of the scene kit. Every parallel loop writes only to its own index and every
 // sum over particles or bonds is done in a fixed order, so a run gives bit-identical results
 // on 1 and on 2 threads (tested in tests/scene/determinism.cpp).
+#include <algorithm>
 #include <cstddef>
 #include <cstdlib>
 #include <cstring>
@@ -79,6 +80,28 @@ template <class Body> void parallel_for(std::ptrdiff_t n, Body&& body) {
   }
 #endif
   for (std::ptrdiff_t k = 0; k < n; ++k) body(k);
+}
+
+/// The largest f(k) over k in [0, n), NaNs left out, and T(0) when none is larger: what a serial
+/// fold of std::max from T(0) gives, on any thread count (the maximum of numbers is exact, so
+/// the order the threads' partial maxima meet in does not matter).
+template <class T, class F> T parallel_max(std::ptrdiff_t n, F&& f) {
+  T worst = T(0);
+#if defined(_OPENMP)
+  if (n >= parallel_threshold && threads() > 1) {
+#pragma omp parallel
+    {
+      T mine = T(0);
+#pragma omp for schedule(static) nowait
+      for (std::ptrdiff_t k = 0; k < n; ++k) mine = std::max(mine, f(k));
+#pragma omp critical(icefrac_scene_parallel_max)
+      worst = std::max(worst, mine);
+    }
+    return worst;
+  }
+#endif
+  for (std::ptrdiff_t k = 0; k < n; ++k) worst = std::max(worst, f(k));
+  return worst;
 }
 
 /// One parallel region for several loops (a whole step): body() runs once on every thread of

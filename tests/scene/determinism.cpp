@@ -8,6 +8,9 @@
 #include <scene/packing.hpp>
 #include <scene/plates.hpp>
 
+#include <limits>
+#include <random>
+
 using namespace icefrac;
 using namespace icefrac::scene;
 
@@ -96,4 +99,30 @@ TEMPLATE_TEST_CASE("one parallel region a step gives the separate loops' results
   CHECK(two.x == one.x);
   CHECK(two.w == one.w);
   CHECK(two.reaction == one.reaction);
+}
+
+TEMPLATE_TEST_CASE("parallel_max is the serial fold of std::max from 0 on 1 and 2 threads, NaNs left out", "[scene][determinism]", float, double) {
+  using T = TestType;
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<T> v(10000);
+  for (auto& x : v) x = T(u(rng) * u(rng));
+  v[17] = std::numeric_limits<T>::quiet_NaN(); // where a serial fold keeps its running maximum
+  v[9000] = std::numeric_limits<T>::quiet_NaN();
+  const auto saved = parallel_threshold;
+  parallel_threshold = 8;
+  for (const std::size_t top : {std::size_t(3), std::size_t(5000), std::size_t(9999)}) { // the largest in either thread's half
+    v[top] = T(2);
+    T serial = T(0);
+    for (const T x : v) serial = std::max(serial, x);
+    REQUIRE(serial == T(2));
+    for (int threads : {1, 2}) {
+      set_threads(threads);
+      CHECK(parallel_max<T>(std::ptrdiff_t(v.size()), [&](std::ptrdiff_t k) { return v[std::size_t(k)]; }) == serial);
+    }
+    v[top] = T(0.5);
+  }
+  set_threads(2);
+  CHECK(parallel_max<T>(std::ptrdiff_t(v.size()), [](std::ptrdiff_t) { return T(-1); }) == T(0)); // none above 0
+  parallel_threshold = saved;
 }
