@@ -15,16 +15,20 @@ template <class T> void Rubble<T>::body_forces() {
     panel_part_[q].fill(T(0));
     wall_force_[q].setZero();
     crush_step_[q] = T(0);
+    near_[q] = 0;
     if (opt_.structure && !eroded_[q] && structure_contact(q)) return; // eroded on this step
     if (p_.blocked[q] != 0) return;
     water_forces(q);
   });
+  // the serial passes visit only the blocks within reach of the wall: the others have no panel
+  // part, wall force or crushing (zeros, which would leave the sums' bits as they are)
   if (opt_.pile_up)
     for (std::size_t q = 0; q < p_.size(); ++q)
-      if (through_[q]) pile_up(q); // serially, in block order: each piece looks for room among the others
+      if (near_[q] && through_[q]) pile_up(q); // serially, in block order: each piece looks for room among the others
   panels_.fill(T(0));
   structure_force_.setZero();
   for (std::size_t q = 0; q < p_.size(); ++q) {
+    if (!near_[q]) continue;
     if (touches_[q])
       for (int i = 0; i < panel_count; ++i) panels_[std::size_t(i)] += panel_part_[q][std::size_t(i)];
     structure_force_ += wall_force_[q];
@@ -67,6 +71,7 @@ template <class T> bool Rubble<T>::structure_contact(std::size_t q) {
     wall_springs_[q] = {};
     return false;
   }
+  near_[q] = 1;
   const auto [plan, H] = footprint(q);
   const WallCrush<T> w = crush_footprint(plan, field_.spec.structure_radius);
   T elastic = w.depth - crush_[q];

@@ -68,6 +68,7 @@ template <class T> void Rubble<T>::build() {
   }
   wall_springs_.assign(n, {});
   touches_.assign(n, 0);
+  near_.assign(n, 0);
   panel_part_.assign(n, Panels{});
   wall_law_.clear();
   wall_law_.reserve(n);

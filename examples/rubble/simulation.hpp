@@ -269,6 +269,7 @@ private:
   std::vector<TangentialSpring<T, 3>> wall_springs_;
   std::vector<WallLaw<T>> wall_law_;
   std::vector<std::uint8_t> touches_;
+  std::vector<std::uint8_t> near_; ///< this step: within reach of the wall (body_forces.hpp)
   std::vector<Panels> panel_part_;
   std::vector<Vec3<T>> wall_force_;
   std::vector<T> crush_, crush_step_, face_area_;
