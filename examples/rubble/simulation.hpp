@@ -148,7 +148,7 @@ public:
     time_ = dt_ * T(steps_);
     structure_y_ = -opt_.drift_speed * dt_ * T(steps_); // no accumulated rounding
     ended_.clear();
-    // most steps end no bond: one scan for a 0 instead of a pass over every bond (serial, so it counts twice on 2 threads)
+    // most steps end no bond: a scan for a 0 instead of a serial pass over every bond (2 threads cannot share it)
     if (!bonds_.alive.empty() && std::memchr(bonds_.alive.data(), 0, bonds_.alive.size())) {
       for (std::size_t k = 0; k < bonds_.size(); ++k)
         if (!bonds_.alive[k]) ended_.push_back(bonds_.pair[k]);
