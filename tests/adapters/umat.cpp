@@ -370,6 +370,9 @@ TEST_CASE("umat: a hardening surface's internal variables live in STATEV(14..)",
     typename M::State s;
     for (int k = 0; k < 30; ++k) {
       h.dstran = {-1e-4, 3e-5, 2e-5, 1e-5, 0, 0}; // engineering shear, Abaqus order
+      // the direct update starts from the stress the host hands over: STRESS's tensor shears
+      // times sqrt 2 need not give back the Mandel entries' last bit
+      s.stress = abaqus::from_stress<double>(Sym6<double>(Eigen::Map<const Sym6<double>>(h.stress.data())));
       const auto out = h.call(m);
       REQUIRE(succeeded(out.status));
       const auto r = m.update_with_tangent(s, abaqus::from_strain(Sym6<double>(Eigen::Map<const Sym6<double>>(h.dstran.data()))), 1.0);

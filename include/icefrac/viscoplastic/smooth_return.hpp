@@ -30,85 +30,38 @@ template <class T> struct SmoothAloneSystem {
   T d;
 };
 
-/// J dx = rhs for SmoothAloneSystem by the scalar Schur complement of active_set_solve (det A
-/// kept out of A^-1), and its pivoted fallback when A is near singular or the complement is zero.
+/// J dx = rhs for SmoothAloneSystem by the same scalar Schur complement as active_set_solve, and
+/// its pivoted fallback when A is near singular or the complement is zero.
 template <class T> bool smooth_alone_solve(const SmoothAloneSystem<T>& J, Eigen::Matrix<T, 4, 1>& x) noexcept {
   const Mat3<T>& A = J.A;
-  const Mat3<T> Ai = adjugate3(A);
+  Mat3<T> Ai = adjugate3(A);
   const T det = A(0, 0) * Ai(0, 0) + A(0, 1) * Ai(1, 0) + A(0, 2) * Ai(2, 0);
   const T amax = A.cwiseAbs().maxCoeff();
   T S = T(0);
-  Vec3<T> z, y; // det A^-1 b and det A^-1 x: two divisions below instead of nine
+  Vec3<T> z, y;
   if (std::abs(det) > T(1e-4) * amax * amax * amax) {
+    Ai /= det;
     z = Ai * J.b;
     y = Ai * x.template head<3>();
-    S = det * J.d - J.c.dot(z); // det times the Schur complement
+    S = J.d - J.c.dot(z);
   }
   if (!(std::abs(S) > T(0))) { // near-singular A or a zero complement: pivoted elimination
     Eigen::Matrix<T, 4, 4> M;
     M << A, J.b, J.c.transpose(), J.d;
     return small_solve<T, 4, 1>(M, x, 4, 1);
   }
-  const T dmu = (det * x[3] - J.c.dot(y)) / S;
-  x.template head<3>() = (y - z * dmu) / det;
+  const T dmu = (x[3] - J.c.dot(y)) / S;
+  x.template head<3>() = y - z * dmu;
   x[3] = dmu;
   return true;
 }
 
-/// The return to a smooth part that is a hyperbola around the trial point (SmoothHyperbola): the
-/// stress moves along D 1 and D l_g only, sigma = trial - mu (d1 + t dl) with t = q/sqrt(q^2 + b_g^2)
-/// and q = l_g . sigma, so Newton runs on (mu, q) alone: q + mu (l_g.d1 + t l_g.dl) = l_g.trial
-/// and Phi(f(sigma)) = eta mu/2G. True when it converged (sig and mu set): smooth_alone_newton's
-/// start, which its first test then accepts unless sigma left the zone.
-template <class Inelastic, class T>
-bool hyperbola_return(const SmoothHyperbola<T>& h, const Inelastic& inel, const Vec3<T>& trial, const Mat3<T>& De,
-                      T eta, T tol_f, Vec3<T>& sig, T& mu, int& iterations) noexcept {
-  const T ls = De(0, 0) - De(0, 1);
-  const Vec3<T> d1 = De * Vec3<T>::Constant(h.s_g / (T(3) * ls)), dl = De * h.l_g / ls;
-  const T q_tr = h.l_g.dot(trial), e = h.l_g.dot(d1), c = h.l_g.dot(dl);
-  const T L_tr = h.l.dot(trial), eL = h.l.dot(d1), cL = h.l.dot(dl);
-  const T m_tr = trial.mean(), em = d1.mean(), cm = dl.mean();
-  T m = 0, q = q_tr;
-  for (int it = 0; it < 12; ++it) {
-    ++iterations;
-    const T rho_g = std::sqrt(q * q + h.b_g * h.b_g);
-    if (!(rho_g > T(0))) return false;
-    const T t = q / rho_g, dt = h.b_g * h.b_g / (rho_g * rho_g * rho_g);
-    const T L = L_tr - m * (eL + cL * t), mean = m_tr - m * (em + cm * t);
-    const T rho = std::sqrt(L * L + h.b * h.b);
-    const T f = h.s * mean + rho - h.k;
-    const T r1 = q + m * (e + c * t) - q_tr;
-    const T r2 = (f < T(0) ? f : inel.overstress(f)) - eta * m / ls;
-    const bool last = std::max(std::abs(r1), std::abs(r2)) <= tol_f / T(4); // one step more: to rounding
-    const T dPhi = f < T(0) ? T(1) : inel.overstress_derivative(f);
-    const T nL = rho > T(0) ? L / rho : T(0);
-    const T a11 = e + c * t, a12 = T(1) + m * c * dt;
-    const T a21 = dPhi * (-h.s * (em + cm * t) - nL * (eL + cL * t)) - eta / ls;
-    const T a22 = dPhi * m * dt * (-h.s * cm - nL * cL);
-    const T det = a11 * a22 - a12 * a21;
-    if (!(std::abs(det) > T(0))) return false;
-    m -= (a22 * r1 - a12 * r2) / det;
-    q -= (a11 * r2 - a21 * r1) / det;
-    if (last) {
-      if (!(m >= T(0))) return false;
-      sig = trial - m * (d1 + (q / std::sqrt(q * q + h.b_g * h.b_g)) * dl);
-      mu = m;
-      return all_finite(sig);
-    }
-  }
-  return false;
-}
-
 /// return_to_smooth's Newton (same steps, line search, stall and convergence tests) for the
 /// smooth surface alone, on 4 unknowns instead of the general loop's 7x7 of runtime size.
-/// sig and mu hold the start and, when it returns true, the converged point; J is the system there
-/// if want_J. A full step whose predicted residual (quadratic convergence: r_k^3 / r_{k-1}^2 after
-/// a full step) is far below tol_f is the last: the system after it is not tested, only F there
-/// (for f0_last) and J if wanted; the test would only confirm what the model says.
+/// sig and mu hold the start and, when it returns true, the converged point; J is the system there.
 template <class Y, class Inelastic, class T>
 bool smooth_alone_newton(const Y& y, const Inelastic& inel, const Vec3<T>& trial, const Mat3<T>& De, T eta, T tol_f,
-                         bool want_J, Vec3<T>& sig, T& mu, T& f0_last, SmoothAloneSystem<T>& J,
-                         int& iterations) noexcept {
+                         Vec3<T>& sig, T& mu, T& f0_last, SmoothAloneSystem<T>& J, int& iterations) noexcept {
   using Vec4 = Eigen::Matrix<T, 4, 1>;
   const bool associated = yield_traits<Y>::associated(y);
   const T ls = De(0, 0) - De(0, 1);
@@ -137,21 +90,11 @@ bool smooth_alone_newton(const Y& y, const Inelastic& inel, const Vec3<T>& trial
   Vec4 r, r_new;
   auto [merit, res] = system(sig, mu, r, J);
   int stalled = 0;
-  T res_before = T(0); // at the point before a full step, else 0 (no prediction)
   for (int it = 0; it < 30; ++it) {
     ++iterations;
     if (res <= tol_f) return true;
     Vec4 dx = -r;
     if (!smooth_alone_solve(J, dx)) return false;
-    if (res <= T(1e-2) * res_before && res * res * res <= tol_f / T(64) * res_before * res_before) {
-      const Vec3<T> sig_new = sig + dx.template head<3>();
-      if (!all_finite(sig_new)) return false;
-      sig = sig_new;
-      mu += dx[3];
-      if (want_J) system(sig, mu, r, J); // J there for Q, not a test: the same point with or without
-      f0_last = yield_traits<Y>::smooth_yield_value(y, sig);
-      return true;
-    }
     T alpha = 1, mu_new = mu;
     Vec3<T> sig_new;
     std::pair<T, T> mr{};
@@ -164,7 +107,6 @@ bool smooth_alone_newton(const Y& y, const Inelastic& inel, const Vec3<T>& trial
     }
     stalled = alpha < T(1e-3) ? stalled + 1 : 0;
     if (stalled >= 3 || !all_finite(sig_new)) return false;
-    res_before = alpha == T(1) ? res : T(0);
     sig = sig_new;
     mu = mu_new;
     r = r_new;
@@ -309,17 +251,7 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
       };
       if (mask == 1u) { // the smooth surface alone
         SmoothAloneSystem<T> Js;
-        const auto hyp = yield_traits<Y>::smooth_hyperbola(y, trial);
-        if (hyp.valid) {
-          Vec3<T> s_h;
-          T mu_h;
-          if (hyperbola_return(hyp, inel, trial, De, eta, tol_f, s_h, mu_h, out.work.newton_iterations)) {
-            sig = s_h; // the solution if still in the trial's zone, else a start close to it
-            lam[0] = mu_h;
-          }
-        }
-        converged = smooth_alone_newton(y, inel, trial, De, eta, tol_f, want_Q || sensitivity, sig, lam[0], f0_last, Js,
-                                        out.work.newton_iterations);
+        converged = smooth_alone_newton(y, inel, trial, De, eta, tol_f, sig, lam[0], f0_last, Js, out.work.newton_iterations);
         if (converged && (want_Q || sensitivity)) { // the general system at sig for Q below
           Jbuf[cur].template topLeftCorner<3, 3>() = Js.A;
           Jbuf[cur].template block<3, 1>(0, 3) = Js.b;
@@ -327,25 +259,9 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
           Jbuf[cur](3, 3) = Js.d;
         }
       }
-      bool solved = mask == 1u; // no Newton below
-      if (k == 1 && idx[0] != 0) { // one plane alone: linear, solve_overstress in closed form
-        const auto pl = yield_traits<Y>::plane(y, idx[0] - 1);
-        const Vec3<T> Dg = De * pl.flow;
-        const T nDg = pl.normal.dot(Dg), f = pl.normal.dot(trial) - pl.offset;
-        if (nDg > T(0) && f > T(0)) {
-          const T phi = solve_overstress(inel, eta, f / nDg, T(1) / nDg, tol_f, out.work.newton_iterations);
-          const T Lam = (f - phi) / nDg;
-          sig = trial - Lam * Dg;
-          lam[0] = Lam * ls;
-          if (want_Q || sensitivity) system(sig, lam, r, &Jbuf[cur]); // J there, not a test
-          f0_last = pl.normal.dot(sig) - pl.offset;
-          converged = solved = true;
-        }
-      }
-      auto [merit, res] = solved ? std::pair<T, T>(T(0), T(0)) : system(sig, lam, r, &Jbuf[cur]);
+      auto [merit, res] = mask == 1u ? std::pair<T, T>(T(0), T(0)) : system(sig, lam, r, &Jbuf[cur]);
       int stalled = 0;
-      T res_before = T(0); // as in smooth_alone_newton: the last full step's start, else 0
-      for (int it = 0; it < 30 && !solved; ++it) {
+      for (int it = 0; it < 30 && mask != 1u; ++it) {
         ++out.work.newton_iterations;
         if (res <= tol_f) {
           converged = true;
@@ -353,22 +269,6 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
         }
         VecN dx = -r;
         if (!active_set_solve<T, 3 + n, 1>(Jbuf[cur], dx, m, 1)) break;
-        if (res <= T(1e-2) * res_before && res * res * res <= tol_f / T(64) * res_before * res_before) {
-          // smooth_alone_newton's predicted convergence
-          const Vec3<T> sig_new = sig + dx.template head<3>();
-          if (!all_finite(sig_new)) break;
-          sig = sig_new;
-          for (int c = 0; c < k; ++c) lam[c] += dx[3 + c];
-          if (want_Q || sensitivity) system(sig, lam, r, &Jbuf[cur]); // J there, not a test
-          if (idx[0] == 0) {
-            f0_last = yield_traits<Y>::smooth_yield_value(y, sig);
-          } else {
-            const auto p = yield_traits<Y>::plane(y, idx[0] - 1);
-            f0_last = p.normal.dot(sig) - p.offset;
-          }
-          converged = true;
-          break;
-        }
         // backtracking on |r|^2: the hyperbolic apex and the rounded corners curve strongly
         T alpha = 1;
         Vec3<T> sig_new;
@@ -385,7 +285,6 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
         // an active set without a solution stalls the line search: give it up early
         stalled = alpha < T(1e-3) ? stalled + 1 : 0;
         if (stalled >= 3 || !all_finite(sig_new)) break;
-        res_before = alpha == T(1) ? res : T(0);
         sig = sig_new;
         for (int c = 0; c < k; ++c) lam[c] = lam_new[c];
         r = r_new;
