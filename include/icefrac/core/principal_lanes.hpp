@@ -90,7 +90,7 @@ typename V::mask_type near_corner_lanes(const V (&s)[6], const V& scale, const V
   V v[3];
   ok = ok && null_direction_lanes(A, lam_iso, v);
   // the orthonormal basis (u, w) of the plane normal to v that near_corner builds
-  const V sgn = stdx::copysign(V(T(1)), v[2]);
+  const V sgn = icefrac::select(v[2] < V(T(0)), V(T(-1)), V(T(1))); // not stdx::copysign: clang cannot build libstdc++'s
   const V inv = V(T(-1)) / (sgn + v[2]), xy = v[0] * v[1] * inv;
   const V u[3] = {V(T(1)) + sgn * v[0] * v[0] * inv, sgn * xy, -sgn * v[0]};
   const V w[3] = {xy, sgn + v[1] * v[1] * inv, -v[1]};
