@@ -187,8 +187,8 @@ template <class T, bool with_directions>
   const Mat3<T> A = to_matrix(s);
   const Vec3<T> v = null_direction(A, lam_iso);
 
-  // an orthonormal basis (u, w) of the plane normal to v, branch-free with one division and no
-  // square root (Duff et al., "Building an orthonormal basis, revisited", JCGT 2017)
+  // an orthonormal basis (u, w) of the plane normal to v with one division and no square root
+  // (Duff et al., "Building an orthonormal basis, revisited", JCGT 2017)
   const T sgn = v[2] < T(0) ? T(-1) : T(1); // |sgn + v_z| >= 1: no cancellation below
   const T inv = T(-1) / (sgn + v[2]), xy = v[0] * v[1] * inv;
   const Vec3<T> u(T(1) + sgn * v[0] * v[0] * inv, sgn * xy, -sgn * v[0]);
