@@ -63,10 +63,17 @@ public:
   Mat6<T> stiffness() const noexcept {
     const T v = T(1) / T(3), k3 = T(3) * K_, g2 = T(2) * G_;
     const T on = k3 * v + g2 * (T(1) - v), off = k3 * v + g2 * (-v);
-    Mat6<T> D = Mat6<T>::Zero();
-    D.template topLeftCorner<3, 3>().setConstant(off);
-    D.diagonal().template head<3>().setConstant(on);
-    D.diagonal().template tail<3>().setConstant(g2);
+    // every entry in one initializer: zeroing first and then copying the 288 bytes to the
+    // caller's matrix became two microcoded string operations (rep stos, rep movs) per elastic
+    // step with tangent
+    const T z(0);
+    Mat6<T> D;
+    D << on, off, off, z, z, z, //
+        off, on, off, z, z, z,  //
+        off, off, on, z, z, z,  //
+        z, z, z, g2, z, z,      //
+        z, z, z, z, g2, z,      //
+        z, z, z, z, z, g2;
     return D;
   }
 
