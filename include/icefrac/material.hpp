@@ -46,15 +46,17 @@ public:
   }
   ResultWithTangent update_with_tangent(const State& s, const Sym6<T>& strain_increment, T dt) const noexcept {
     // the tangent is not zeroed first: a step that succeeds writes it (Integrator), and every
-    // other one gets the elastic stiffness below, so it is read only once written
-    ResultWithTangent r{{}, Mat6<T>()};
-    static_cast<Result&>(r) = integrator_.integrate(elastic_, inelastic_, s, strain_increment, dt, &r.tangent);
-    if (succeeded(r.status)) {
-      const T tangent_sum = r.tangent.sum(); // NaN or Inf anywhere reaches it: one pass, no early-exit scan
-      refuse_non_finite(s, r, tangent_sum - tangent_sum == T(0));
+    // other one gets the elastic stiffness below, so it is read only once written. The step's
+    // result is built in place and the two joined at the end: writing the step into a
+    // ResultWithTangent made it zero all its 430 bytes first (a rep stos per update)
+    Mat6<T> C;
+    Result base = integrator_.integrate(elastic_, inelastic_, s, strain_increment, dt, &C);
+    if (succeeded(base.status)) {
+      const T tangent_sum = C.sum(); // NaN or Inf anywhere reaches it: one pass, no early-exit scan
+      refuse_non_finite(s, base, tangent_sum - tangent_sum == T(0));
     }
-    if (!succeeded(r.status)) r.tangent = elastic_.stiffness();
-    return r;
+    if (!succeeded(base.status)) C = elastic_.stiffness();
+    return ResultWithTangent{base, C};
   }
   /// F at a stress [Pa] (> 0: viscoplastic flow), for a surface without internal variables.
   T yield_value(const Sym6<T>& stress) const noexcept
