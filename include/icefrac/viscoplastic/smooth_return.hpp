@@ -30,28 +30,27 @@ template <class T> struct SmoothAloneSystem {
   T d;
 };
 
-/// J dx = rhs for SmoothAloneSystem by the same scalar Schur complement as active_set_solve, and
-/// its pivoted fallback when A is near singular or the complement is zero.
+/// J dx = rhs for SmoothAloneSystem by the scalar Schur complement of active_set_solve (det A
+/// kept out of A^-1), and its pivoted fallback when A is near singular or the complement is zero.
 template <class T> bool smooth_alone_solve(const SmoothAloneSystem<T>& J, Eigen::Matrix<T, 4, 1>& x) noexcept {
   const Mat3<T>& A = J.A;
-  Mat3<T> Ai = adjugate3(A);
+  const Mat3<T> Ai = adjugate3(A);
   const T det = A(0, 0) * Ai(0, 0) + A(0, 1) * Ai(1, 0) + A(0, 2) * Ai(2, 0);
   const T amax = A.cwiseAbs().maxCoeff();
   T S = T(0);
-  Vec3<T> z, y;
+  Vec3<T> z, y; // det A^-1 b and det A^-1 x: two divisions below instead of ten
   if (std::abs(det) > T(1e-4) * amax * amax * amax) {
-    Ai /= det;
     z = Ai * J.b;
     y = Ai * x.template head<3>();
-    S = J.d - J.c.dot(z);
+    S = det * J.d - J.c.dot(z); // det times the Schur complement
   }
   if (!(std::abs(S) > T(0))) { // near-singular A or a zero complement: pivoted elimination
     Eigen::Matrix<T, 4, 4> M;
     M << A, J.b, J.c.transpose(), J.d;
     return small_solve<T, 4, 1>(M, x, 4, 1);
   }
-  const T dmu = (x[3] - J.c.dot(y)) / S;
-  x.template head<3>() = y - z * dmu;
+  const T dmu = (det * x[3] - J.c.dot(y)) / S;
+  x.template head<3>() = (y - z * dmu) * (T(1) / det);
   x[3] = dmu;
   return true;
 }

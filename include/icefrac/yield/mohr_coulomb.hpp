@@ -508,13 +508,17 @@ private:
       const Vec3<T> t = s.cwiseProduct(s) - Vec3<T>::Constant(T(2) / T(3) * j2);
       out.value = mean * s_angle + scale * c.rho;
       out.gradient = Vec3<T>::Constant(s_angle / T(3)) + c.r2 * s + c.r3 * t;
-      const Mat3<T> P = Mat3<T>::Identity() - Mat3<T>::Constant(T(1) / T(3));
-      // dt_a/dsigma_b = 2 s_a (delta_ab - 1/3) - 2/3 s_b
-      Mat3<T> T4 = T(2) * s.asDiagonal() * P;
-      T4 -= (T(2) / T(3)) * Vec3<T>::Ones() * s.transpose();
-      out.hessian = (c.r2 * P + c.r3 * T4 + c.r22 * s * s.transpose() + c.r23 * (s * t.transpose() + t * s.transpose()) +
-                     c.r33 * t * t.transpose()) /
-                    scale;
+      // r2 P + r3 dt/dsigma + r22 s s^T + r23 (s t^T + t s^T) + r33 t t^T, entry by entry (it is
+      // symmetric): P_ij = delta_ij - 1/3, dt_i/dsigma_j = 2 s_i delta_ij - 2/3 (s_i + s_j), and
+      // the outer products s_i u_j + t_i v_j with u = r22 s + r23 t, v = r23 s + r33 t
+      const Vec3<T> u = c.r22 * s + c.r23 * t, v = c.r23 * s + c.r33 * t;
+      const T inv = T(1) / scale, off = -c.r2 / T(3);
+      for (int i = 0; i < 3; ++i)
+        for (int j = i; j < 3; ++j) {
+          T e = off - c.r3 * (T(2) / T(3)) * (s[i] + s[j]) + s[i] * u[j] + t[i] * v[j];
+          if (i == j) e += c.r2 + T(2) * c.r3 * s[i];
+          out.hessian(i, j) = out.hessian(j, i) = e * inv;
+        }
       return out;
     }
   }
