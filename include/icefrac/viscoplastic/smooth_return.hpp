@@ -258,9 +258,24 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
           Jbuf[cur](3, 3) = Js.d;
         }
       }
-      auto [merit, res] = mask == 1u ? std::pair<T, T>(T(0), T(0)) : system(sig, lam, r, &Jbuf[cur]);
+      bool solved = mask == 1u; // no Newton below
+      if (k == 1 && idx[0] != 0) { // one plane alone: linear, solve_overstress in closed form
+        const auto pl = yield_traits<Y>::plane(y, idx[0] - 1);
+        const Vec3<T> Dg = De * pl.flow;
+        const T nDg = pl.normal.dot(Dg), f = pl.normal.dot(trial) - pl.offset;
+        if (nDg > T(0) && f > T(0)) {
+          const T phi = solve_overstress(inel, eta, f / nDg, T(1) / nDg, tol_f, out.work.newton_iterations);
+          const T Lam = (f - phi) / nDg;
+          sig = trial - Lam * Dg;
+          lam[0] = Lam * ls;
+          if (want_Q || sensitivity) system(sig, lam, r, &Jbuf[cur]); // J there, not a test
+          f0_last = pl.normal.dot(sig) - pl.offset;
+          converged = solved = true;
+        }
+      }
+      auto [merit, res] = solved ? std::pair<T, T>(T(0), T(0)) : system(sig, lam, r, &Jbuf[cur]);
       int stalled = 0;
-      for (int it = 0; it < 30 && mask != 1u; ++it) {
+      for (int it = 0; it < 30 && !solved; ++it) {
         ++out.work.newton_iterations;
         if (res <= tol_f) {
           converged = true;
