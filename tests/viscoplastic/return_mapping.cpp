@@ -172,3 +172,57 @@ TEMPLATE_TEST_CASE("consistent tangent of the rate-independent return against fi
   }
   CHECK(checked > 200);
 }
+
+TEMPLATE_TEST_CASE("rounded return: the hyperbola start solves the backward-Euler equations in the Mohr-Coulomb zone",
+                   "[return][rounded]", float, double) {
+  // Within the transition angle the rounded surface is sqrt((l.p)^2 + b^2) over the mean:
+  // detail::hyperbola_return solves the same equations on (mu, q), so its point must satisfy
+  // sigma = trial - mu/2G D g(sigma), Phi(F(sigma)) = eta mu/2G with the full derivatives, and
+  // equal the Newton on all four unknowns from the trial (to that Newton's tolerance), where
+  // the point it returns is still in the trial's zone (else it is only the Newton's start).
+  using T = TestType;
+  const auto el = IsotropicElastic<T>::from_young_poisson(T(9.5e9), T(0.3));
+  const Mat3<T> De = detail::principal_stiffness(el.bulk(), el.shear());
+  const T ls = De(0, 0) - De(0, 1);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-3e6, 3e6);
+  for (const T psi : {deg(T(30)), deg(T(10))}) {
+    const MohrCoulomb<T, AbboSloan> mc(T(0.5e6), deg(T(30)), psi, Rounding<T>{deg(T(25)), T(0.05e6)});
+    auto check = [&](const auto& inel, T eta) {
+      int in_zone = 0, kept = 0;
+      for (int n = 0; n < 400; ++n) {
+        Vec3<T> trial(T(u(rng)), T(u(rng)), T(u(rng)));
+        std::sort(trial.data(), trial.data() + 3, std::greater<T>());
+        const auto h = mc.smooth_hyperbola(trial);
+        if (!h.valid || !(mc.smooth_yield_value(trial) > T(0))) continue;
+        ++in_zone;
+        const T scale = std::max(trial.cwiseAbs().maxCoeff(), mc.smooth_yield_value(trial));
+        const T tol_f = T(256) * eps<T> * scale;
+        Vec3<T> sig;
+        T mu = T(-1);
+        int its = 0;
+        if (!detail::hyperbola_return(h, inel, trial, De, eta, tol_f, sig, mu, its)) continue;
+        const auto at = mc.smooth_hyperbola(sig);
+        if (!at.valid || at.l != h.l) continue; // left the zone: only a start for the Newton below
+        ++kept;
+        INFO("trial " << trial.transpose() << " psi " << psi);
+        CHECK(mu >= T(0));
+        const Vec3<T> g = mc.smooth_potential(sig).gradient;
+        const T F = mc.smooth_yield(sig).value;
+        CHECK((sig - trial + (mu / ls) * (De * g)).cwiseAbs().maxCoeff() <= 64 * eps<T> * scale);
+        CHECK(std::abs(inel.overstress(F) - eta * mu / ls) <= 64 * eps<T> * scale);
+        Vec3<T> sig_n = trial;
+        T mu_n = 0, f0 = 0;
+        detail::SmoothAloneSystem<T> J;
+        int it_n = 0;
+        REQUIRE(detail::smooth_alone_newton(mc, inel, trial, De, eta, tol_f, sig_n, mu_n, f0, J, it_n));
+        CHECK((sig - sig_n).cwiseAbs().maxCoeff() <= 4 * tol_f);
+      }
+      CHECK(in_zone > 40);
+      CHECK(kept > in_zone / 4);
+    };
+    check(RateIndependent(mc), T(0));
+    const Perzyna pz(mc, T(1e-7));
+    check(pz, pz.eta(T(1e-3)));
+  }
+}

@@ -44,6 +44,8 @@
 //  optional (yield_traits<Y>):
 //   y.smooth_potential(p)         PrincipalDerivatives<T>  G's [smooth_yield(p)]
 //   y.smooth_yield_value(p)       T            smooth_yield(p).value alone [that]
+//   y.smooth_hyperbola(p)         SmoothHyperbola<T>  the smooth part as a hyperbola of linear
+//                                                     functions around p, if it is one [not valid]
 //   Y::plausible_active_set(m)    bool, constexpr  false for active sets (bit mask over the
 //                                                  smooth part, then the planes) that cannot
 //                                                  occur: the return skips them [true]
@@ -139,6 +141,16 @@ template <class T> struct PrincipalDerivatives {
   T value;          ///< [Pa]
   Vec3<T> gradient; ///< [-]
   Mat3<T> hessian;  ///< [1/Pa]
+};
+
+/// A smooth part that is, around a point, a hyperbola over linear functions of the principal
+/// stresses: f = s mean(p) + sqrt((l . p)^2 + b^2) - k, its potential likewise with (s_g, l_g,
+/// b_g). There the return solves for two scalars instead of the stress (smooth_return.hpp).
+template <class T> struct SmoothHyperbola {
+  bool valid = false;                               ///< the point is in such a zone
+  Vec3<T> l = Vec3<T>::Zero(), l_g = Vec3<T>::Zero(); ///< deviatoric directions [-]
+  T s = 0, b = 0, k = 0;                            ///< slope on the mean [-], apex term [Pa], constant [Pa]
+  T s_g = 0, b_g = 0;                               ///< the potential's slope [-] and apex term [Pa]
 };
 
 template <class E>
@@ -292,6 +304,10 @@ template <class Y> struct yield_traits {
   static T smooth_yield_value(const Y& y, const Vec3<T>& p) noexcept {
     if constexpr (requires { y.smooth_yield_value(p); }) return y.smooth_yield_value(p);
     else return y.smooth_yield(p).value;
+  }
+  static SmoothHyperbola<T> smooth_hyperbola(const Y& y, const Vec3<T>& p) noexcept {
+    if constexpr (requires { y.smooth_hyperbola(p); }) return y.smooth_hyperbola(p);
+    else return {};
   }
   static constexpr bool plausible_active_set(unsigned mask) noexcept {
     if constexpr (requires { Y::plausible_active_set(0u); }) return Y::plausible_active_set(mask);

@@ -55,6 +55,50 @@ template <class T> bool smooth_alone_solve(const SmoothAloneSystem<T>& J, Eigen:
   return true;
 }
 
+/// The return to a smooth part that is a hyperbola around the trial point (SmoothHyperbola): the
+/// stress moves along D 1 and D l_g only, sigma = trial - mu (d1 + t dl) with t = q/sqrt(q^2 + b_g^2)
+/// and q = l_g . sigma, so Newton runs on (mu, q) alone: q + mu (l_g.d1 + t l_g.dl) = l_g.trial
+/// and Phi(f(sigma)) = eta mu/2G. True when it converged (sig and mu set): smooth_alone_newton's
+/// start, which its first test then accepts unless sigma left the zone.
+template <class Inelastic, class T>
+bool hyperbola_return(const SmoothHyperbola<T>& h, const Inelastic& inel, const Vec3<T>& trial, const Mat3<T>& De,
+                      T eta, T tol_f, Vec3<T>& sig, T& mu, int& iterations) noexcept {
+  const T ls = De(0, 0) - De(0, 1);
+  const Vec3<T> d1 = De * Vec3<T>::Constant(h.s_g / (T(3) * ls)), dl = De * h.l_g / ls;
+  const T q_tr = h.l_g.dot(trial), e = h.l_g.dot(d1), c = h.l_g.dot(dl);
+  const T L_tr = h.l.dot(trial), eL = h.l.dot(d1), cL = h.l.dot(dl);
+  const T m_tr = trial.mean(), em = d1.mean(), cm = dl.mean();
+  T m = 0, q = q_tr;
+  for (int it = 0; it < 12; ++it) {
+    ++iterations;
+    const T rho_g = std::sqrt(q * q + h.b_g * h.b_g);
+    if (!(rho_g > T(0))) return false;
+    const T t = q / rho_g, dt = h.b_g * h.b_g / (rho_g * rho_g * rho_g);
+    const T L = L_tr - m * (eL + cL * t), mean = m_tr - m * (em + cm * t);
+    const T rho = std::sqrt(L * L + h.b * h.b);
+    const T f = h.s * mean + rho - h.k;
+    const T r1 = q + m * (e + c * t) - q_tr;
+    const T r2 = (f < T(0) ? f : inel.overstress(f)) - eta * m / ls;
+    const bool last = std::max(std::abs(r1), std::abs(r2)) <= tol_f / T(4); // one step more: to rounding
+    const T dPhi = f < T(0) ? T(1) : inel.overstress_derivative(f);
+    const T nL = rho > T(0) ? L / rho : T(0);
+    const T a11 = e + c * t, a12 = T(1) + m * c * dt;
+    const T a21 = dPhi * (-h.s * (em + cm * t) - nL * (eL + cL * t)) - eta / ls;
+    const T a22 = dPhi * m * dt * (-h.s * cm - nL * cL);
+    const T det = a11 * a22 - a12 * a21;
+    if (!(std::abs(det) > T(0))) return false;
+    m -= (a22 * r1 - a12 * r2) / det;
+    q -= (a11 * r2 - a21 * r1) / det;
+    if (last) {
+      if (!(m >= T(0))) return false;
+      sig = trial - m * (d1 + (q / std::sqrt(q * q + h.b_g * h.b_g)) * dl);
+      mu = m;
+      return all_finite(sig);
+    }
+  }
+  return false;
+}
+
 /// return_to_smooth's Newton (same steps, line search, stall and convergence tests) for the
 /// smooth surface alone, on 4 unknowns instead of the general loop's 7x7 of runtime size.
 /// sig and mu hold the start and, when it returns true, the converged point; J is the system there.
@@ -250,6 +294,15 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
       };
       if (mask == 1u) { // the smooth surface alone
         SmoothAloneSystem<T> Js;
+        const auto hyp = yield_traits<Y>::smooth_hyperbola(y, trial);
+        if (hyp.valid) {
+          Vec3<T> s_h;
+          T mu_h;
+          if (hyperbola_return(hyp, inel, trial, De, eta, tol_f, s_h, mu_h, out.work.newton_iterations)) {
+            sig = s_h; // the solution if still in the trial's zone, else a start close to it
+            lam[0] = mu_h;
+          }
+        }
         converged = smooth_alone_newton(y, inel, trial, De, eta, tol_f, sig, lam[0], f0_last, Js, out.work.newton_iterations);
         if (converged && (want_Q || sensitivity)) { // the general system at sig for Q below
           Jbuf[cur].template topLeftCorner<3, 3>() = Js.A;

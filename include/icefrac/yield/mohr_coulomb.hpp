@@ -402,6 +402,28 @@ public:
     return principal_rounded<true>(lode_G_, this->sin_psi_, b_G_, p);
   }
 
+  /// Within the transition angle F and G are hyperbolas over L . p (within_transition below):
+  /// F = sin(phi) mean + sqrt(L^2 + b_F^2) - c cos(phi), G with psi and b_G.
+  SmoothHyperbola<T> smooth_hyperbola(const Vec3<T>& p) const noexcept {
+    SmoothHyperbola<T> h;
+    const T mean = (p[0] + p[1] + p[2]) / T(3);
+    Vec3<T> s = p - Vec3<T>::Constant(mean);
+    const T scale = s.cwiseAbs().maxCoeff();
+    if (!(scale > T(0))) return h;
+    s /= scale;
+    int hi, mid, lo;
+    if (!within_transition(s, s.squaredNorm() / T(2), lode_F_.sin_T, hi, mid, lo)) return h;
+    h.valid = true;
+    h.l = linear_lode_direction(this->sin_phi_, hi, mid, lo);
+    h.l_g = linear_lode_direction(this->sin_psi_, hi, mid, lo);
+    h.s = this->sin_phi_;
+    h.b = b_F_;
+    h.k = this->k_;
+    h.s_g = this->sin_psi_;
+    h.b_g = b_G_;
+    return h;
+  }
+
 private:
   /// sqrt(J2 K^2 + b^2) from a scaled deviator (s = s^ scale).
   static T rounded_radius(const AbboSloanLode<T>& lode, const Sym6<T>& s_hat, T scale, T b) noexcept {
@@ -448,6 +470,30 @@ private:
     return out;
   }
 
+  /// Within the transition angle K is plain Mohr-Coulomb, and sqrt(J2) K is linear in the
+  /// sorted deviator, L = (s_1 - s_3)/2 - sin(angle) s_2/2 (sqrt(J2) cos(theta) = (s_1 - s_3)/2,
+  /// sqrt(J2) sin(theta) = sqrt(3) s_2/2): no asin, sin or cos, and the Hessian of
+  /// sqrt(L^2 + b^2) is rank one. True there, with the indices of the largest, middle and
+  /// smallest of the deviator s (J2 = j2); the test is |sin(theta)| <= sin(theta_T) squared.
+  static bool within_transition(const Vec3<T>& s, T j2, T sin_T, int& hi, int& mid, int& lo) noexcept {
+    hi = 0;
+    lo = 0;
+    for (int i = 1; i < 3; ++i) {
+      if (s[i] > s[hi]) hi = i;
+      if (s[i] < s[lo]) lo = i;
+    }
+    mid = 3 - hi - lo;
+    return hi != lo && T(3) * s[mid] * s[mid] <= T(4) * j2 * sin_T * sin_T;
+  }
+  /// dL/dp: the deviatoric part of (1/2, -sin/2, -1/2) on (hi, mid, lo).
+  static Vec3<T> linear_lode_direction(T sin_angle, int hi, int mid, int lo) noexcept {
+    Vec3<T> l;
+    l[hi] = T(0.5) + sin_angle / T(6);
+    l[mid] = -sin_angle / T(3);
+    l[lo] = T(-0.5) + sin_angle / T(6);
+    return l;
+  }
+
   /// F + c cos(phi) (or G + const) in principal space, with dF/dp and d2F/dp2 if `derivatives`.
   template <bool derivatives>
   static PrincipalDerivatives<T> principal_rounded(const AbboSloanLode<T>& lode, T s_angle, T b,
@@ -472,26 +518,14 @@ private:
     }
     s /= scale;
     const T j2 = s.squaredNorm() / T(2), bh = b / scale;
-    // Within the transition angle K is plain Mohr-Coulomb, and sqrt(J2) K is linear in the
-    // sorted deviator, L = (s_1 - s_3)/2 - sin(angle) s_2/2 (sqrt(J2) cos(theta) = (s_1 - s_3)/2,
-    // sqrt(J2) sin(theta) = sqrt(3) s_2/2): no asin, sin or cos, and the Hessian of
-    // sqrt(L^2 + b^2) is rank one. The zone test |sin(theta)| <= sin(theta_T) squared.
-    int hi = 0, lo = 0;
-    for (int i = 1; i < 3; ++i) {
-      if (s[i] > s[hi]) hi = i;
-      if (s[i] < s[lo]) lo = i;
-    }
-    const int mid = 3 - hi - lo;
-    if (hi != lo && T(3) * s[mid] * s[mid] <= T(4) * j2 * lode.sin_T * lode.sin_T) {
+    int hi, mid, lo;
+    if (within_transition(s, j2, lode.sin_T, hi, mid, lo)) {
       const T sa = lode.sin_angle;
       const T L = T(0.5) * (s[hi] - s[lo]) - T(0.5) * sa * s[mid];
       const T rho = std::sqrt(L * L + bh * bh);
       out.value = mean * s_angle + scale * rho;
       if constexpr (derivatives) {
-        Vec3<T> l; // dL/dp: the deviatoric part of (1/2, -sin/2, -1/2) on (hi, mid, lo)
-        l[hi] = T(0.5) + sa / T(6);
-        l[mid] = -sa / T(3);
-        l[lo] = T(-0.5) + sa / T(6);
+        const Vec3<T> l = linear_lode_direction(sa, hi, mid, lo);
         out.gradient = Vec3<T>::Constant(s_angle / T(3)) + (L / rho) * l;
         out.hessian = (bh * bh / (rho * rho * rho * scale)) * (l * l.transpose());
       }

@@ -130,6 +130,11 @@ public:
   {
     return traits::smooth_potential(shear_, p);
   }
+  SmoothHyperbola<T> smooth_hyperbola(const Vec3<T>& p) const noexcept
+    requires Y::has_smooth_part
+  {
+    return traits::smooth_hyperbola(shear_, p);
+  }
   T apex_mean_stress() const noexcept { return cap_.cutoff_stress(); }
 
 private:
