@@ -318,10 +318,14 @@ template <class Y> struct yield_traits {
     if constexpr (has_principal_value) return y.principal_value(p);
     else return max_over_parts(y, p);
   }
-  /// max(smooth part, planes) at sorted principal values p (what the implicit return solves).
-  static T max_over_parts(const Y& y, const Vec3<T>& p) noexcept {
+  /// max(smooth part, planes) at sorted principal values p (what the implicit return solves);
+  /// the smooth part's value alone in *smooth if given (for the return, which needs it too).
+  static T max_over_parts(const Y& y, const Vec3<T>& p, T* smooth = nullptr) noexcept {
     T F = -std::numeric_limits<T>::infinity();
-    if constexpr (Y::has_smooth_part) F = smooth_yield_value(y, p);
+    if constexpr (Y::has_smooth_part) {
+      F = smooth_yield_value(y, p);
+      if (smooth) *smooth = F;
+    }
     for (int i = 0; i < Y::plane_count; ++i) {
       const auto pl = plane(y, i);
       F = std::max(F, pl.normal.dot(p) - pl.offset);

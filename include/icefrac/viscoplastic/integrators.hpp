@@ -70,8 +70,8 @@ template <class T, int N> struct FrozenReturn {
 /// itself, not a FrozenReturn: without internal variables that would be a copy of it.
 template <class Y, class Inelastic, class T, class Sens = NoSensitivity>
 PrincipalReturn<T> frozen_return(const Y& y, const Inelastic& inel, const Vec3<T>& trial, const Mat3<T>& De, T eta,
-                                 bool want_Q, Sens* sens = nullptr) noexcept {
-  auto ret = principal_return(y, inel, trial, De, eta, want_Q, sens);
+                                 bool want_Q, Sens* sens = nullptr, const T* smooth_trial = nullptr) noexcept {
+  auto ret = principal_return(y, inel, trial, De, eta, want_Q, sens, smooth_trial);
   if (ret.status == Status::degenerate) {
     if constexpr (!Y::has_smooth_part) {
       const T p = std::min(trial.mean(), yield_traits<Y>::apex_mean_stress(y));
@@ -186,7 +186,8 @@ struct ImplicitReturn {
       return r;
     }
     const auto pr = principal(trial);
-    if (traits::max_over_parts(y, pr.values) <= T(0)) {
+    T smooth_trial = T(0); // the smooth part's value at the trial: the return's too, not evaluated again
+    if (traits::max_over_parts(y, pr.values, Y::has_smooth_part ? &smooth_trial : nullptr) <= T(0)) {
       elastic();
       return r;
     }
@@ -194,7 +195,9 @@ struct ImplicitReturn {
     const T K = el.bulk(), G = el.shear();
     const Mat3<T> De = detail::principal_stiffness(K, G);
     const auto ret = [&] { // constructed in place, not assigned over a default (a FrozenReturn for N > 0)
-      if constexpr (N == 0) return detail::frozen_return(y, inel, pr.values, De, eta, tangent != nullptr);
+      if constexpr (N == 0)
+        return detail::frozen_return(y, inel, pr.values, De, eta, tangent != nullptr,
+                                     static_cast<detail::NoSensitivity*>(nullptr), Y::has_smooth_part ? &smooth_trial : nullptr);
       else return detail::hardening_return(inel.yield(), inel, s.internal, pr, De, eta, tangent != nullptr, max_internal_iterations);
     }();
     r.work = ret.work;

@@ -19,12 +19,13 @@
 
 namespace icefrac::detail {
 
-/// The principal return of ImplicitReturn; `sens`, if given, receives d sigma_p / dq.
+/// The principal return of ImplicitReturn; `sens`, if given, receives d sigma_p / dq;
+/// `smooth_trial`, if given, is the smooth part's value at the trial (return_to_smooth).
 template <class Y, class Inelastic, class T, class Sens = NoSensitivity>
 PrincipalReturn<T> principal_return(const Y& y, const Inelastic& inel, const Vec3<T>& trial, const Mat3<T>& De, T eta,
-                                    bool want_Q, Sens* sens = nullptr) noexcept {
+                                    bool want_Q, Sens* sens = nullptr, const T* smooth_trial = nullptr) noexcept {
   if constexpr (Y::has_smooth_part)
-    return return_to_smooth(y, inel, trial, De, eta, want_Q, sens);
+    return return_to_smooth(y, inel, trial, De, eta, want_Q, sens, smooth_trial);
   else if constexpr (has_mohr_coulomb_regions<Y>)
     return return_to_mohr_coulomb(y, inel, trial, De, eta, want_Q, sens);
   else

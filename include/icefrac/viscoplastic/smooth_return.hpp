@@ -161,9 +161,10 @@ bool smooth_alone_newton(const Y& y, const Inelastic& inel, const Vec3<T>& trial
 }
 
 /// Return to a smooth surface (index 0) plus the planes of Y (indices 1..), Newton per active set.
+/// smooth_trial, if given, is the smooth part's value at the trial (the caller's yield check has it).
 template <class Y, class Inelastic, class T, class Sens = NoSensitivity>
 PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec3<T>& trial, const Mat3<T>& De, T eta,
-                                    bool want_Q, Sens* sens = nullptr) noexcept {
+                                    bool want_Q, Sens* sens = nullptr, const T* smooth_trial = nullptr) noexcept {
   constexpr bool sensitivity = !std::is_same_v<Sens, NoSensitivity>;
   constexpr int np = Y::plane_count;
   constexpr int n = 1 + np;
@@ -172,7 +173,7 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
                 "(max_smooth_return_surfaces: a warm start per active set, 2^(1 + plane_count), on the stack)");
   T scale = trial.cwiseAbs().maxCoeff();
   std::array<T, n> f_tr;
-  f_tr[0] = yield_traits<Y>::smooth_yield_value(y, trial);
+  f_tr[0] = smooth_trial ? *smooth_trial : yield_traits<Y>::smooth_yield_value(y, trial);
   for (int i = 0; i < np; ++i) {
     const auto p = yield_traits<Y>::plane(y, i);
     f_tr[1 + i] = p.normal.dot(trial) - p.offset;
