@@ -30,30 +30,73 @@ template <class T> struct SmoothAloneSystem {
   T d;
 };
 
-/// J dx = rhs for SmoothAloneSystem by the same scalar Schur complement as active_set_solve, and
-/// its pivoted fallback when A is near singular or the complement is zero.
+/// J dx = rhs for SmoothAloneSystem by the scalar Schur complement of active_set_solve (det A
+/// kept out of A^-1), and its pivoted fallback when A is near singular or the complement is zero.
 template <class T> bool smooth_alone_solve(const SmoothAloneSystem<T>& J, Eigen::Matrix<T, 4, 1>& x) noexcept {
   const Mat3<T>& A = J.A;
-  Mat3<T> Ai = adjugate3(A);
+  const Mat3<T> Ai = adjugate3(A);
   const T det = A(0, 0) * Ai(0, 0) + A(0, 1) * Ai(1, 0) + A(0, 2) * Ai(2, 0);
   const T amax = A.cwiseAbs().maxCoeff();
   T S = T(0);
-  Vec3<T> z, y;
+  Vec3<T> z, y; // det A^-1 b and det A^-1 x: two divisions below instead of ten
   if (std::abs(det) > T(1e-4) * amax * amax * amax) {
-    Ai /= det;
     z = Ai * J.b;
     y = Ai * x.template head<3>();
-    S = J.d - J.c.dot(z);
+    S = det * J.d - J.c.dot(z); // det times the Schur complement
   }
   if (!(std::abs(S) > T(0))) { // near-singular A or a zero complement: pivoted elimination
     Eigen::Matrix<T, 4, 4> M;
     M << A, J.b, J.c.transpose(), J.d;
     return small_solve<T, 4, 1>(M, x, 4, 1);
   }
-  const T dmu = (x[3] - J.c.dot(y)) / S;
-  x.template head<3>() = y - z * dmu;
+  const T dmu = (det * x[3] - J.c.dot(y)) / S;
+  x.template head<3>() = (y - z * dmu) * (T(1) / det);
   x[3] = dmu;
   return true;
+}
+
+/// The return to a smooth part that is a hyperbola around the trial point (SmoothHyperbola): the
+/// stress moves along D 1 and D l_g only, sigma = trial - mu (d1 + t dl) with t = q/sqrt(q^2 + b_g^2)
+/// and q = l_g . sigma, so Newton runs on (mu, q) alone: q + mu (l_g.d1 + t l_g.dl) = l_g.trial
+/// and Phi(f(sigma)) = eta mu/2G. True when it converged (sig and mu set): smooth_alone_newton's
+/// start, which its first test then accepts unless sigma left the zone.
+template <class Inelastic, class T>
+bool hyperbola_return(const SmoothHyperbola<T>& h, const Inelastic& inel, const Vec3<T>& trial, const Mat3<T>& De,
+                      T eta, T tol_f, Vec3<T>& sig, T& mu, int& iterations) noexcept {
+  const T ls = De(0, 0) - De(0, 1);
+  const Vec3<T> d1 = De * Vec3<T>::Constant(h.s_g / (T(3) * ls)), dl = De * h.l_g / ls;
+  const T q_tr = h.l_g.dot(trial), e = h.l_g.dot(d1), c = h.l_g.dot(dl);
+  const T L_tr = h.l.dot(trial), eL = h.l.dot(d1), cL = h.l.dot(dl);
+  const T m_tr = trial.mean(), em = d1.mean(), cm = dl.mean();
+  T m = 0, q = q_tr;
+  for (int it = 0; it < 12; ++it) {
+    ++iterations;
+    const T rho_g = std::sqrt(q * q + h.b_g * h.b_g);
+    if (!(rho_g > T(0))) return false;
+    const T t = q / rho_g, dt = h.b_g * h.b_g / (rho_g * rho_g * rho_g);
+    const T L = L_tr - m * (eL + cL * t), mean = m_tr - m * (em + cm * t);
+    const T rho = std::sqrt(L * L + h.b * h.b);
+    const T f = h.s * mean + rho - h.k;
+    const T r1 = q + m * (e + c * t) - q_tr;
+    const T r2 = (f < T(0) ? f : inel.overstress(f)) - eta * m / ls;
+    const bool last = std::max(std::abs(r1), std::abs(r2)) <= tol_f / T(4); // one step more: to rounding
+    const T dPhi = f < T(0) ? T(1) : inel.overstress_derivative(f);
+    const T nL = rho > T(0) ? L / rho : T(0);
+    const T a11 = e + c * t, a12 = T(1) + m * c * dt;
+    const T a21 = dPhi * (-h.s * (em + cm * t) - nL * (eL + cL * t)) - eta / ls;
+    const T a22 = dPhi * m * dt * (-h.s * cm - nL * cL);
+    const T det = a11 * a22 - a12 * a21;
+    if (!(std::abs(det) > T(0))) return false;
+    m -= (a22 * r1 - a12 * r2) / det;
+    q -= (a11 * r2 - a21 * r1) / det;
+    if (last) {
+      if (!(m >= T(0))) return false;
+      sig = trial - m * (d1 + (q / std::sqrt(q * q + h.b_g * h.b_g)) * dl);
+      mu = m;
+      return all_finite(sig);
+    }
+  }
+  return false;
 }
 
 /// return_to_smooth's Newton (same steps, line search, stall and convergence tests) for the
@@ -118,9 +161,10 @@ bool smooth_alone_newton(const Y& y, const Inelastic& inel, const Vec3<T>& trial
 }
 
 /// Return to a smooth surface (index 0) plus the planes of Y (indices 1..), Newton per active set.
+/// smooth_trial, if given, is the smooth part's value at the trial (the caller's yield check has it).
 template <class Y, class Inelastic, class T, class Sens = NoSensitivity>
 PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec3<T>& trial, const Mat3<T>& De, T eta,
-                                    bool want_Q, Sens* sens = nullptr) noexcept {
+                                    bool want_Q, Sens* sens = nullptr, const T* smooth_trial = nullptr) noexcept {
   constexpr bool sensitivity = !std::is_same_v<Sens, NoSensitivity>;
   constexpr int np = Y::plane_count;
   constexpr int n = 1 + np;
@@ -129,7 +173,7 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
                 "(max_smooth_return_surfaces: a warm start per active set, 2^(1 + plane_count), on the stack)");
   T scale = trial.cwiseAbs().maxCoeff();
   std::array<T, n> f_tr;
-  f_tr[0] = yield_traits<Y>::smooth_yield_value(y, trial);
+  f_tr[0] = smooth_trial ? *smooth_trial : yield_traits<Y>::smooth_yield_value(y, trial);
   for (int i = 0; i < np; ++i) {
     const auto p = yield_traits<Y>::plane(y, i);
     f_tr[1 + i] = p.normal.dot(trial) - p.offset;
@@ -251,6 +295,15 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
       };
       if (mask == 1u) { // the smooth surface alone
         SmoothAloneSystem<T> Js;
+        const auto hyp = yield_traits<Y>::smooth_hyperbola(y, trial);
+        if (hyp.valid) {
+          Vec3<T> s_h;
+          T mu_h;
+          if (hyperbola_return(hyp, inel, trial, De, eta, tol_f, s_h, mu_h, out.work.newton_iterations)) {
+            sig = s_h; // the solution if still in the trial's zone, else a start close to it
+            lam[0] = mu_h;
+          }
+        }
         converged = smooth_alone_newton(y, inel, trial, De, eta, tol_f, sig, lam[0], f0_last, Js, out.work.newton_iterations);
         if (converged && (want_Q || sensitivity)) { // the general system at sig for Q below
           Jbuf[cur].template topLeftCorner<3, 3>() = Js.A;
@@ -259,9 +312,24 @@ PrincipalReturn<T> return_to_smooth(const Y& y, const Inelastic& inel, const Vec
           Jbuf[cur](3, 3) = Js.d;
         }
       }
-      auto [merit, res] = mask == 1u ? std::pair<T, T>(T(0), T(0)) : system(sig, lam, r, &Jbuf[cur]);
+      bool solved = mask == 1u; // no Newton below
+      if (k == 1 && idx[0] != 0) { // one plane alone: linear, solve_overstress in closed form
+        const auto pl = yield_traits<Y>::plane(y, idx[0] - 1);
+        const Vec3<T> Dg = De * pl.flow;
+        const T nDg = pl.normal.dot(Dg), f = pl.normal.dot(trial) - pl.offset;
+        if (nDg > T(0) && f > T(0)) {
+          const T phi = solve_overstress(inel, eta, f / nDg, T(1) / nDg, tol_f, out.work.newton_iterations);
+          const T Lam = (f - phi) / nDg;
+          sig = trial - Lam * Dg;
+          lam[0] = Lam * ls;
+          if (want_Q || sensitivity) system(sig, lam, r, &Jbuf[cur]); // J there, not a test
+          f0_last = pl.normal.dot(sig) - pl.offset;
+          converged = solved = true;
+        }
+      }
+      auto [merit, res] = solved ? std::pair<T, T>(T(0), T(0)) : system(sig, lam, r, &Jbuf[cur]);
       int stalled = 0;
-      for (int it = 0; it < 30 && mask != 1u; ++it) {
+      for (int it = 0; it < 30 && !solved; ++it) {
         ++out.work.newton_iterations;
         if (res <= tol_f) {
           converged = true;
