@@ -96,12 +96,23 @@ template <class T> Sym6<T> mandel_dyad(const Vec3<T>& v) noexcept {
   return m;
 }
 
+/// mandel_shear's six entries, each handed to put(i, value) as it is formed: a caller that
+/// scatters them (spectral_tangent's columns) keeps them in registers, where a Sym6 built first
+/// was read back from the stack straddling its own stores.
+template <class T, class Put> void mandel_shear_entries(const Vec3<T>& a, const Vec3<T>& b, Put&& put) noexcept {
+  const T r = sqrt2<T>;
+  put(0, r * a[0] * b[0]);
+  put(1, r * a[1] * b[1]);
+  put(2, r * a[2] * b[2]);
+  put(3, a[1] * b[2] + a[2] * b[1]);
+  put(4, a[2] * b[0] + a[0] * b[2]);
+  put(5, a[0] * b[1] + a[1] * b[0]);
+}
+
 /// (a (x) b + b (x) a) / sqrt2: for orthonormal a, b the unit Mandel vector of the a-b shear.
 template <class T> Sym6<T> mandel_shear(const Vec3<T>& a, const Vec3<T>& b) noexcept {
-  const T r = sqrt2<T>;
   Sym6<T> m;
-  m << r * a[0] * b[0], r * a[1] * b[1], r * a[2] * b[2], a[1] * b[2] + a[2] * b[1], a[2] * b[0] + a[0] * b[2],
-      a[0] * b[1] + a[1] * b[0];
+  mandel_shear_entries(a, b, [&](int i, T v) { m[i] = v; });
   return m;
 }
 

@@ -47,17 +47,11 @@ void spectral_tangent(const Vec3<T>& sig, const Vec3<T>& tr, const Mat3<T>& dirs
     for (int b = a + 1; b < 3; ++b, ++col) {
       const T gap = tr[a] - tr[b];
       const T ratio = std::abs(gap) > tie ? (sig[a] - sig[b]) / gap : (Q(a, a) - Q(a, b) + Q(b, b) - Q(b, a)) / T(2);
-      // mandel_shear(n_a, n_b) entry by entry into P and W: built as one Sym6 first, its
-      // entries came back from the stack in pairs that straddled its own stores (two
-      // store-forwarding stalls per column)
-      const Vec3<T> x = dirs.col(a), y = dirs.col(b);
-      const T r = sqrt2<T>, f = T(2) * G * ratio;
-      const T m[6] = {r * x[0] * y[0],           r * x[1] * y[1],           r * x[2] * y[2],
-                      x[1] * y[2] + x[2] * y[1], x[2] * y[0] + x[0] * y[2], x[0] * y[1] + x[1] * y[0]};
-      for (int i = 0; i < 6; ++i) {
-        P(i, col) = m[i];
-        W(i, col) = f * m[i];
-      }
+      const T f = T(2) * G * ratio;
+      mandel_shear_entries(Vec3<T>(dirs.col(a)), Vec3<T>(dirs.col(b)), [&](int i, T v) {
+        P(i, col) = v;
+        W(i, col) = f * v;
+      });
     }
   C.noalias() = W * P.transpose();
 }
